@@ -1,0 +1,2 @@
+//! areaspline benchmarks (being built).
+fn main() {}

@@ -1,0 +1,2 @@
+//! EDT benchmarks (being built: issue 2).
+fn main() {}

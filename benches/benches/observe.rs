@@ -1,0 +1,2 @@
+//! observe benchmarks (being built).
+fn main() {}

@@ -1,0 +1,2 @@
+//! percept benchmarks (being built).
+fn main() {}

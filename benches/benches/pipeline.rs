@@ -1,0 +1,2 @@
+//! pipeline benchmarks (being built).
+fn main() {}

@@ -1,0 +1,2 @@
+//! scalespace benchmarks (being built).
+fn main() {}

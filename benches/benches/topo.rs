@@ -1,0 +1,2 @@
+//! topo benchmarks (being built).
+fn main() {}

@@ -1,0 +1,2 @@
+//! Placeholder until the crates land.
+fn main() {}

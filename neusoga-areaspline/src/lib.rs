@@ -1,0 +1,1 @@
+//! The Implicit Area Spline. Will hold stage S; not built yet.

@@ -1,0 +1,1 @@
+//! Exact Euclidean distance transform. (Being built: see issue 2.)

@@ -1,0 +1,1 @@
+//! Topological abstraction (components, holes, Betti numbers, cores, voids). Will hold stage T; not built yet.
