@@ -1,1 +1,5 @@
-//! Observations, the Pipeline and the neusoga CLI. Will compose the stage crates; not built yet.
+//! NeuSOGA pipeline: observations (layer O), the O→T→G→S composition and the `neusoga` CLI.
+//!
+//! (Being built: the observation layer lives in [`observe`].)
+
+pub mod observe;
