@@ -1,0 +1,140 @@
+//! The crate's error type.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong while segmenting an observation.
+///
+/// Every variant carries the offending values, so that the message alone says what to fix. The
+/// ONNX Runtime errors of the `sam` backend are converted into strings here because `ort`'s own
+/// error type is neither `Send` nor `Sync`.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PerceptError {
+    /// The observation mask has no pixel at all (zero rows or columns).
+    #[error("the observation mask is empty ({rows}×{cols} pixels)")]
+    EmptyMask {
+        /// Rows of the mask.
+        rows: usize,
+        /// Columns of the mask.
+        cols: usize,
+    },
+    /// The RGB image of the scene does not have the mask's size.
+    #[error("the scene image is {image_width}×{image_height} pixels but the mask is {mask_width}×{mask_height} (width×height)")]
+    ImageShape {
+        /// Image width.
+        image_width: u32,
+        /// Image height.
+        image_height: u32,
+        /// Mask width (columns).
+        mask_width: usize,
+        /// Mask height (rows).
+        mask_height: usize,
+    },
+    /// A segmenter that needs the Euclidean distance transform of the mask got none.
+    #[error("the {backend} segmenter needs the scene's distance transform (Scene::distance, the EDT of the mask) but none was given")]
+    MissingDistance {
+        /// Name of the segmenter.
+        backend: String,
+    },
+    /// The distance transform does not have the mask's shape.
+    #[error("the distance transform is {found_rows}×{found_cols} but the mask is {rows}×{cols} (rows×cols)")]
+    DistanceShape {
+        /// Rows of the mask.
+        rows: usize,
+        /// Columns of the mask.
+        cols: usize,
+        /// Rows of the distance array.
+        found_rows: usize,
+        /// Columns of the distance array.
+        found_cols: usize,
+    },
+    /// The distance transform holds a negative or non-finite value.
+    #[error("the distance transform holds {value} at (row {row}, col {col}); values must be finite and ≥ 0")]
+    InvalidDistance {
+        /// Row of the value.
+        row: usize,
+        /// Column of the value.
+        col: usize,
+        /// The value.
+        value: f32,
+    },
+    /// A prompt is not finite or lies outside the image.
+    #[error("{kind} prompt {index} at (x {x}, y {y}) radius {radius} is not finite or lies outside the {width}×{height} image")]
+    InvalidPrompt {
+        /// "positive" or "negative".
+        kind: &'static str,
+        /// Index into the scene's prompt list.
+        index: usize,
+        /// x coordinate (pixels).
+        x: f64,
+        /// y coordinate (pixels).
+        y: f64,
+        /// Radius (pixels).
+        radius: f64,
+        /// Image width.
+        width: usize,
+        /// Image height.
+        height: usize,
+    },
+    /// An option is outside its valid range.
+    #[error("option {name} = {value} is invalid: {reason}")]
+    InvalidOption {
+        /// Option name.
+        name: &'static str,
+        /// Its value, printed.
+        value: String,
+        /// The valid range.
+        reason: &'static str,
+    },
+    /// The ONNX Runtime shared library could not be found or loaded, or is too old.
+    #[error("ONNX Runtime could not be loaded from {path:?}: {message} (set ORT_DYLIB_PATH to libonnxruntime {needed} or newer; scripts/fetch-sam.sh installs one)")]
+    Runtime {
+        /// Path that was tried (empty when none was configured).
+        path: PathBuf,
+        /// The minimum ONNX Runtime version this build needs, e.g. `1.23.x`.
+        needed: String,
+        /// What went wrong.
+        message: String,
+    },
+    /// A model file does not exist.
+    #[error("the SAM {role} model {path:?} does not exist (set NEUSOGA_SAM_{env} or run scripts/fetch-sam.sh)")]
+    ModelMissing {
+        /// "encoder" or "decoder".
+        role: &'static str,
+        /// Environment-variable suffix (`ENCODER` / `DECODER`).
+        env: &'static str,
+        /// The path.
+        path: PathBuf,
+    },
+    /// A model's inputs or outputs are not those of a SAM-compatible export.
+    #[error("the SAM {role} model {path:?} does not match: expected {expected}; found {found}")]
+    ModelMismatch {
+        /// "encoder" or "decoder".
+        role: &'static str,
+        /// The model path.
+        path: PathBuf,
+        /// What was expected.
+        expected: String,
+        /// What the model declares.
+        found: String,
+    },
+    /// ONNX Runtime reported an error (message of `ort::Error`).
+    #[error("ONNX Runtime failed while {context}: {message}")]
+    Onnx {
+        /// What was being done.
+        context: String,
+        /// ONNX Runtime's message.
+        message: String,
+    },
+    /// Both segmenters of a fallback chain failed.
+    #[error("{primary} failed ({primary_error}) and the fallback {fallback} failed too: {fallback_error}")]
+    FallbackFailed {
+        /// Name of the first segmenter.
+        primary: String,
+        /// Its error.
+        primary_error: Box<PerceptError>,
+        /// Name of the fallback.
+        fallback: String,
+        /// The fallback's error.
+        fallback_error: Box<PerceptError>,
+    },
+}

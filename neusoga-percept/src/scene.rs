@@ -1,0 +1,375 @@
+//! The stage boundary: prompts, scenes, parts and the [`Segmenter`] trait.
+
+use ndarray::{Array2, ArrayView2};
+
+use crate::PerceptError;
+
+/// A point prompt: a core (positive) or a void node (negative) of the topology stage.
+///
+/// `center` is in pixel coordinates (x right, y down; the centre of pixel (row r, col c) is
+/// (c + 0.5, r + 0.5)); `radius` is the inscribed radius in pixels (the EDT at the core).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Prompt {
+    /// (x, y) in pixel coordinates.
+    pub center: [f64; 2],
+    /// Radius in pixels (≥ 0).
+    pub radius: f64,
+}
+
+impl Prompt {
+    /// A prompt at `(x, y)` with the given radius.
+    pub fn new(x: f64, y: f64, radius: f64) -> Self {
+        Self {
+            center: [x, y],
+            radius,
+        }
+    }
+
+    /// A prompt at the centre of pixel `(row, col)`.
+    pub fn at_pixel(row: usize, col: usize, radius: f64) -> Self {
+        Self::new(col as f64 + 0.5, row as f64 + 0.5, radius)
+    }
+
+    /// The pixel `(row, col)` containing the centre, if it lies inside a `rows × cols` image.
+    pub fn pixel(&self, rows: usize, cols: usize) -> Option<(usize, usize)> {
+        let [x, y] = self.center;
+        if !(x.is_finite() && y.is_finite()) || x < 0.0 || y < 0.0 {
+            return None;
+        }
+        let (c, r) = (x.floor() as usize, y.floor() as usize);
+        (r < rows && c < cols).then_some((r, c))
+    }
+}
+
+/// One observation to segment: the mask, optionally its RGB image, and the prompts.
+///
+/// Build it with [`Scene::new`] and the `with_*` methods, or as a struct literal.
+#[derive(Debug, Clone, Copy)]
+pub struct Scene<'a> {
+    /// The observation mask, `[row, col]`, `true` = inside.
+    pub mask: ArrayView2<'a, bool>,
+    /// An RGB image of the observation (same width and height as the mask). When absent, image
+    /// backends render the mask white on black.
+    pub image: Option<&'a image::RgbImage>,
+    /// Positive prompts (the cores).
+    pub positive: &'a [Prompt],
+    /// Negative prompts (the void nodes).
+    pub negative: &'a [Prompt],
+    /// The Euclidean distance transform of `mask` (distance of each inside pixel to the nearest
+    /// outside pixel, in pixels; 0 outside), as computed by `neusoga-edt`. Needed by
+    /// [`PartSegmenter`](crate::PartSegmenter).
+    pub distance: Option<ArrayView2<'a, f32>>,
+}
+
+impl<'a> Scene<'a> {
+    /// A scene with the mask only (no image, no prompts, no distance).
+    pub fn new(mask: ArrayView2<'a, bool>) -> Self {
+        Self {
+            mask,
+            image: None,
+            positive: &[],
+            negative: &[],
+            distance: None,
+        }
+    }
+
+    /// Sets the RGB image.
+    pub fn with_image(mut self, image: &'a image::RgbImage) -> Self {
+        self.image = Some(image);
+        self
+    }
+
+    /// Sets the positive and negative prompts.
+    pub fn with_prompts(mut self, positive: &'a [Prompt], negative: &'a [Prompt]) -> Self {
+        self.positive = positive;
+        self.negative = negative;
+        self
+    }
+
+    /// Sets the distance transform of the mask.
+    pub fn with_distance(mut self, distance: ArrayView2<'a, f32>) -> Self {
+        self.distance = Some(distance);
+        self
+    }
+
+    /// Mask height (rows) and width (columns).
+    pub fn size(&self) -> (usize, usize) {
+        self.mask.dim()
+    }
+
+    /// Checks the scene: a non-empty mask, an image of the mask's size, finite prompts inside the
+    /// image with finite non-negative radii, and (when present) a distance array of the mask's
+    /// shape with finite non-negative values.
+    pub fn validate(&self) -> Result<(), PerceptError> {
+        let (rows, cols) = self.mask.dim();
+        if rows == 0 || cols == 0 {
+            return Err(PerceptError::EmptyMask { rows, cols });
+        }
+        if let Some(img) = self.image {
+            if img.width() as usize != cols || img.height() as usize != rows {
+                return Err(PerceptError::ImageShape {
+                    image_width: img.width(),
+                    image_height: img.height(),
+                    mask_width: cols,
+                    mask_height: rows,
+                });
+            }
+        }
+        for (kind, list) in [("positive", self.positive), ("negative", self.negative)] {
+            for (index, p) in list.iter().enumerate() {
+                let [x, y] = p.center;
+                let ok = x.is_finite()
+                    && y.is_finite()
+                    && p.radius.is_finite()
+                    && p.radius >= 0.0
+                    && (0.0..=cols as f64).contains(&x)
+                    && (0.0..=rows as f64).contains(&y);
+                if !ok {
+                    return Err(PerceptError::InvalidPrompt {
+                        kind,
+                        index,
+                        x,
+                        y,
+                        radius: p.radius,
+                        width: cols,
+                        height: rows,
+                    });
+                }
+            }
+        }
+        if let Some(d) = self.distance {
+            check_distance(self.mask, d)?;
+        }
+        Ok(())
+    }
+}
+
+pub(crate) fn check_distance(
+    mask: ArrayView2<'_, bool>,
+    d: ArrayView2<'_, f32>,
+) -> Result<(), PerceptError> {
+    let (rows, cols) = mask.dim();
+    if d.dim() != (rows, cols) {
+        return Err(PerceptError::DistanceShape {
+            rows,
+            cols,
+            found_rows: d.nrows(),
+            found_cols: d.ncols(),
+        });
+    }
+    for ((row, col), &value) in d.indexed_iter() {
+        if !value.is_finite() || value < 0.0 {
+            return Err(PerceptError::InvalidDistance { row, col, value });
+        }
+    }
+    Ok(())
+}
+
+/// One part found by a segmenter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Part {
+    /// The part's mask, same shape as the scene mask.
+    pub mask: Array2<bool>,
+    /// Indices into [`Scene::positive`] of the prompts this part answers (may be empty for a part
+    /// that no prompt reached, see [`PartSegmenter`](crate::PartSegmenter)).
+    pub prompts: Vec<usize>,
+    /// Backend-specific confidence in [0, 1] (SAM: predicted IoU; part decomposition: how
+    /// clearly the part is separated from its neighbours; identity: 1).
+    pub score: f32,
+    /// Name of the backend that produced the part.
+    pub backend: String,
+}
+
+impl Part {
+    /// Number of pixels in the part.
+    pub fn area(&self) -> usize {
+        self.mask.iter().filter(|&&b| b).count()
+    }
+}
+
+/// The result of segmenting one scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segmentation {
+    /// The parts, in a deterministic order.
+    pub parts: Vec<Part>,
+    /// Name of the backend that produced the segmentation.
+    pub backend: String,
+    /// `true` when the parts are pairwise disjoint and their union is exactly the scene mask.
+    pub partition: bool,
+}
+
+impl Segmentation {
+    /// Builds a segmentation and computes [`Segmentation::partition`] against `mask`.
+    pub fn new(parts: Vec<Part>, backend: impl Into<String>, mask: ArrayView2<'_, bool>) -> Self {
+        let partition = is_partition(&parts, mask);
+        Self {
+            parts,
+            backend: backend.into(),
+            partition,
+        }
+    }
+
+    /// A label image: 0 outside every part, `k` for pixels of part `k − 1` (the first part wins
+    /// where parts overlap). This is the input of `neusoga-scalespace`'s `abstract_partition`.
+    pub fn labels(&self, rows: usize, cols: usize) -> Array2<u32> {
+        let mut labels = Array2::<u32>::zeros((rows, cols));
+        for (k, part) in self.parts.iter().enumerate().rev() {
+            if part.mask.dim() != (rows, cols) {
+                continue;
+            }
+            for (l, &b) in labels.iter_mut().zip(part.mask.iter()) {
+                if b {
+                    *l = k as u32 + 1;
+                }
+            }
+        }
+        labels
+    }
+}
+
+/// `true` when `parts` are pairwise disjoint and cover exactly `mask`.
+pub fn is_partition(parts: &[Part], mask: ArrayView2<'_, bool>) -> bool {
+    if parts.iter().any(|p| p.mask.dim() != mask.dim()) {
+        return false;
+    }
+    let mut count = Array2::<u8>::zeros(mask.dim());
+    for p in parts {
+        for (c, &b) in count.iter_mut().zip(p.mask.iter()) {
+            if b {
+                *c = c.saturating_add(1);
+            }
+        }
+    }
+    count
+        .iter()
+        .zip(mask.iter())
+        .all(|(&c, &m)| c == u8::from(m))
+}
+
+/// A segmentation backend: turns a [`Scene`] into parts.
+///
+/// `segment` takes `&mut self` so that backends can keep state (ONNX sessions, caches).
+pub trait Segmenter {
+    /// Segments one scene.
+    fn segment(&mut self, scene: &Scene<'_>) -> Result<Segmentation, PerceptError>;
+    /// A short name for reports (`"identity"`, `"parts"`, `"sam"`, …).
+    fn name(&self) -> &str;
+}
+
+impl<S: Segmenter + ?Sized> Segmenter for Box<S> {
+    fn segment(&mut self, scene: &Scene<'_>) -> Result<Segmentation, PerceptError> {
+        (**self).segment(scene)
+    }
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+}
+
+impl<S: Segmenter + ?Sized> Segmenter for &mut S {
+    fn segment(&mut self, scene: &Scene<'_>) -> Result<Segmentation, PerceptError> {
+        (**self).segment(scene)
+    }
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+}
+
+/// Composition of segmenters.
+pub trait SegmenterExt: Segmenter + Sized {
+    /// A segmenter that uses `fallback` when `self` errors or returns no part.
+    fn or_else<B: Segmenter>(self, fallback: B) -> Fallback<Self, B> {
+        Fallback::new(self, fallback)
+    }
+}
+
+impl<S: Segmenter> SegmenterExt for S {}
+
+/// Uses `primary`, and `fallback` when `primary` errors or finds no part. See
+/// [`SegmenterExt::or_else`].
+#[derive(Debug)]
+pub struct Fallback<A, B> {
+    /// The segmenter tried first.
+    pub primary: A,
+    /// The segmenter used when the first fails or finds nothing.
+    pub fallback: B,
+    name: String,
+    last_error: Option<PerceptError>,
+    engaged: bool,
+}
+
+impl<A: Segmenter, B: Segmenter> Fallback<A, B> {
+    /// Chains `primary` and `fallback`.
+    pub fn new(primary: A, fallback: B) -> Self {
+        let name = format!("{} or {}", primary.name(), fallback.name());
+        Self {
+            primary,
+            fallback,
+            name,
+            last_error: None,
+            engaged: false,
+        }
+    }
+
+    /// The primary's error from the last call to `segment`, when it failed.
+    pub fn last_error(&self) -> Option<&PerceptError> {
+        self.last_error.as_ref()
+    }
+
+    /// Whether the last call to `segment` used the fallback.
+    pub fn engaged(&self) -> bool {
+        self.engaged
+    }
+}
+
+impl<A: Segmenter, B: Segmenter> Segmenter for Fallback<A, B> {
+    fn segment(&mut self, scene: &Scene<'_>) -> Result<Segmentation, PerceptError> {
+        self.last_error = None;
+        self.engaged = false;
+        match self.primary.segment(scene) {
+            Ok(seg) if !seg.parts.is_empty() => return Ok(seg),
+            Ok(_) => {}
+            Err(e) => self.last_error = Some(e),
+        }
+        self.engaged = true;
+        self.fallback
+            .segment(scene)
+            .map_err(|fallback_error| match self.last_error.clone() {
+                Some(primary_error) => PerceptError::FallbackFailed {
+                    primary: self.primary.name().to_string(),
+                    primary_error: Box::new(primary_error),
+                    fallback: self.fallback.name().to_string(),
+                    fallback_error: Box::new(fallback_error),
+                },
+                None => fallback_error,
+            })
+    }
+
+    fn name(&self) -> &str {
+        &self.name
+    }
+}
+
+/// The paper's near-identity case on clean masks: the mask unchanged, as one part answering every
+/// positive prompt (score 1). Finds no part when the mask is all background.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct IdentitySegmenter;
+
+impl Segmenter for IdentitySegmenter {
+    fn segment(&mut self, scene: &Scene<'_>) -> Result<Segmentation, PerceptError> {
+        scene.validate()?;
+        let mut parts = Vec::new();
+        if scene.mask.iter().any(|&b| b) {
+            parts.push(Part {
+                mask: scene.mask.to_owned(),
+                prompts: (0..scene.positive.len()).collect(),
+                score: 1.0,
+                backend: "identity".into(),
+            });
+        }
+        Ok(Segmentation::new(parts, "identity", scene.mask))
+    }
+
+    fn name(&self) -> &str {
+        "identity"
+    }
+}
