@@ -1,0 +1,204 @@
+//! The boundary curve `{value = level}`: marching squares on a raster, then Newton projection
+//! with the analytic gradient.
+
+use crate::{Field, Grid, SplineError};
+use nalgebra::Point2;
+use ndarray::Array2;
+use std::collections::HashMap;
+
+/// Options of [`level_set_with`]. Defaults: 8 Newton steps, tolerance `1e-12` on
+/// `|value − level|`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LevelSetOptions {
+    /// Newton steps per vertex (0 keeps the linear interpolation of marching squares).
+    pub newton_iterations: usize,
+    /// Stop once `|value − level|` is below this.
+    pub tolerance: f64,
+}
+
+impl Default for LevelSetOptions {
+    fn default() -> Self {
+        LevelSetOptions {
+            newton_iterations: 8,
+            tolerance: 1e-12,
+        }
+    }
+}
+
+/// [`level_set_with`] with default options.
+pub fn level_set<F: Field + ?Sized>(
+    field: &F,
+    raster: &Array2<f64>,
+    grid: &Grid,
+    level: f64,
+) -> Result<Vec<Vec<Point2<f64>>>, SplineError> {
+    level_set_with(field, raster, grid, level, &LevelSetOptions::default())
+}
+
+/// The curves `{field = level}` as closed polylines (no repeated first vertex), oriented like
+/// the input rings: the region `{field > level}` lies to the left, so outer boundaries have
+/// positive shoelace area and holes negative.
+///
+/// `raster` must be `field` sampled on `grid` (`[row, col]`), e.g. [`AreaSpline::sample`]
+/// (crate::AreaSpline::sample). Marching squares runs on it, with saddles resolved by the
+/// field's value at the cell centre; each vertex is then moved onto the curve by Newton steps
+/// along the analytic gradient (a step that would leave the vertex's neighbourhood is
+/// rejected and the interpolated vertex kept). Curves that reach the edge of the grid are
+/// closed along the grid border (those border vertices are not projected).
+pub fn level_set_with<F: Field + ?Sized>(
+    field: &F,
+    raster: &Array2<f64>,
+    grid: &Grid,
+    level: f64,
+    opts: &LevelSetOptions,
+) -> Result<Vec<Vec<Point2<f64>>>, SplineError> {
+    grid.validate()?;
+    if raster.dim() != (grid.rows, grid.cols) {
+        return Err(SplineError::Grid {
+            reason: "the raster's shape does not match the grid",
+            x0: grid.x0,
+            y0: grid.y0,
+            dx: grid.dx,
+            dy: grid.dy,
+            cols: grid.cols,
+            rows: grid.rows,
+        });
+    }
+    let (rows, cols) = (grid.rows as i64, grid.cols as i64);
+    let np = cols + 2; // padded node columns
+                       // node value, padded by one ring of outside nodes
+    let val = |i: i64, j: i64| -> Option<f64> {
+        let (r, c) = (i - 1, j - 1);
+        if r < 0 || c < 0 || r >= rows || c >= cols {
+            None
+        } else {
+            Some(raster[[r as usize, c as usize]] - level)
+        }
+    };
+    let inside = |i: i64, j: i64| val(i, j).is_some_and(|v| v > 0.0);
+    let pos = |i: i64, j: i64| grid.point((i - 1).max(0) as usize, (j - 1).max(0) as usize);
+    // crossing point on the edge between nodes n0 and n1; `true` if it may be projected
+    let crossing = |n0: (i64, i64), n1: (i64, i64)| -> (Point2<f64>, bool) {
+        match (val(n0.0, n0.1), val(n1.0, n1.1)) {
+            (Some(f0), Some(f1)) => {
+                let t = if f0 != f1 { f0 / (f0 - f1) } else { 0.5 };
+                let (p0, p1) = (pos(n0.0, n0.1), pos(n1.0, n1.1));
+                (p0 + (p1 - p0) * t, true)
+            }
+            (Some(_), None) => (pos(n0.0, n0.1), false),
+            (None, Some(_)) => (pos(n1.0, n1.1), false),
+            (None, None) => (pos(n0.0, n0.1), false),
+        }
+    };
+    let hid = |i: i64, j: i64| 2 * (i * np + j);
+    let vid = |i: i64, j: i64| 2 * (i * np + j) + 1;
+    let mut next: HashMap<i64, i64> = HashMap::new();
+    let mut points: HashMap<i64, (Point2<f64>, bool)> = HashMap::new();
+    let mut starts: Vec<i64> = Vec::new();
+    // corner offsets (di, dj) and cell-edge data
+    const CORNER: [(i64, i64); 4] = [(0, 0), (0, 1), (1, 1), (1, 0)];
+    const EDGE_CORNERS: [(usize, usize); 4] = [(0, 1), (1, 2), (3, 2), (0, 3)];
+    const MID: [(f64, f64); 4] = [(0.5, 0.0), (1.0, 0.5), (0.5, 1.0), (0.0, 0.5)];
+    for i in 0..rows + 1 {
+        for j in 0..cols + 1 {
+            let s: [bool; 4] = std::array::from_fn(|k| inside(i + CORNER[k].0, j + CORNER[k].1));
+            let n_in = s.iter().filter(|&&b| b).count();
+            if n_in == 0 || n_in == 4 {
+                continue;
+            }
+            let ids = [hid(i, j), vid(i, j + 1), hid(i + 1, j), vid(i, j)];
+            let crossing_edges: Vec<usize> = (0..4)
+                .filter(|&e| s[EDGE_CORNERS[e].0] != s[EDGE_CORNERS[e].1])
+                .collect();
+            let pairs: Vec<(usize, usize)> = if crossing_edges.len() == 2 {
+                vec![(crossing_edges[0], crossing_edges[1])]
+            } else {
+                // saddle: decide by the field at the cell centre
+                let real = CORNER.iter().all(|&(di, dj)| val(i + di, j + dj).is_some());
+                let centre_in = real && {
+                    let p0 = pos(i, j);
+                    let c = Point2::new(p0.x + 0.5 * grid.dx, p0.y + 0.5 * grid.dy);
+                    field.value(c) - level > 0.0
+                };
+                if centre_in == s[0] {
+                    vec![(0, 1), (2, 3)]
+                } else {
+                    vec![(3, 0), (1, 2)]
+                }
+            };
+            for (ea, eb) in pairs {
+                // an inside corner of ea
+                let (c0, c1) = EDGE_CORNERS[ea];
+                let k = if s[c0] { c0 } else { c1 };
+                let (kx, ky) = (CORNER[k].1 as f64, CORNER[k].0 as f64);
+                let (px, py) = MID[ea];
+                let (qx, qy) = MID[eb];
+                let cross = (qx - px) * (ky - py) - (qy - py) * (kx - px);
+                let (from, to) = if cross > 0.0 { (ea, eb) } else { (eb, ea) };
+                for e in [from, to] {
+                    let id = ids[e];
+                    points.entry(id).or_insert_with(|| {
+                        let (a, b) = EDGE_CORNERS[e];
+                        crossing(
+                            (i + CORNER[a].0, j + CORNER[a].1),
+                            (i + CORNER[b].0, j + CORNER[b].1),
+                        )
+                    });
+                }
+                next.insert(ids[from], ids[to]);
+                starts.push(ids[from]);
+            }
+        }
+    }
+    // Newton projection
+    let max_move = 1.5 * (grid.dx * grid.dx + grid.dy * grid.dy).sqrt();
+    let project = |p0: Point2<f64>| -> Point2<f64> {
+        let mut p = p0;
+        for _ in 0..opts.newton_iterations {
+            let f = field.value(p) - level;
+            if !f.is_finite() || f.abs() <= opts.tolerance {
+                break;
+            }
+            let g = field.gradient(p);
+            let g2 = g.norm_squared();
+            if !(g2 > 0.0) || !g2.is_finite() {
+                break;
+            }
+            let q = p - g * (f / g2);
+            if !(q.x.is_finite() && q.y.is_finite()) || (q - p0).norm() > max_move {
+                return p0;
+            }
+            p = q;
+        }
+        p
+    };
+    let mut out = Vec::new();
+    let mut visited: HashMap<i64, ()> = HashMap::new();
+    for &s in &starts {
+        if visited.contains_key(&s) {
+            continue;
+        }
+        let mut ring = Vec::new();
+        let mut cur = s;
+        loop {
+            if visited.insert(cur, ()).is_some() {
+                break;
+            }
+            if let Some(&(p, proj)) = points.get(&cur) {
+                ring.push(if proj { project(p) } else { p });
+            }
+            match next.get(&cur) {
+                Some(&n) => cur = n,
+                None => break,
+            }
+        }
+        ring.dedup();
+        while ring.len() > 1 && ring.first() == ring.last() {
+            ring.pop();
+        }
+        if ring.len() >= 3 {
+            out.push(ring);
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,901 @@
+//! The area spline `G_P = χ_P * K`, evaluated exactly edge by edge (Green's theorem).
+
+use crate::kernel::{Bspline1, MAX_DEGREE};
+use crate::{Field, Grid, Kernel, SplineError};
+use nalgebra::{Matrix2, Point2, Vector2};
+use ndarray::Array2;
+use std::cmp::Ordering;
+
+/// One undirected edge in canonical orientation (`a` before `b` in `(y, x)` order) with an
+/// integer multiplicity `w` (the sum of `±1` over the directed edges that map onto it).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Edge {
+    pub a: [f64; 2],
+    pub b: [f64; 2],
+    pub e1: f64,
+    pub e2: f64,
+    /// `e1 / e2` (0 for horizontal edges).
+    pub m: f64,
+    pub w: f64,
+    pub xmin: f64,
+    pub xmax: f64,
+}
+
+fn cmp_key(a: &([f64; 2], [f64; 2]), b: &([f64; 2], [f64; 2])) -> Ordering {
+    a.0[1]
+        .total_cmp(&b.0[1])
+        .then(a.0[0].total_cmp(&b.0[0]))
+        .then(a.1[1].total_cmp(&b.1[1]))
+        .then(a.1[0].total_cmp(&b.1[0]))
+}
+
+/// Canonical orientation of a directed edge `p → q`: `(a, b, sign)` with `E(p,q) = sign·E(a,b)`.
+fn canonical(p: [f64; 2], q: [f64; 2]) -> ([f64; 2], [f64; 2], i64) {
+    let pq = p[1] < q[1] || (p[1] == q[1] && p[0] < q[0]);
+    if pq {
+        (p, q, 1)
+    } else {
+        (q, p, -1)
+    }
+}
+
+/// Sorts directed-edge records and merges equal undirected edges, dropping those whose
+/// multiplicity cancels to zero. The result depends only on the multiset, not on its order.
+fn merge_edges(mut raw: Vec<([f64; 2], [f64; 2], i64)>) -> Vec<Edge> {
+    raw.sort_by(|x, y| cmp_key(&(x.0, x.1), &(y.0, y.1)));
+    let mut out = Vec::with_capacity(raw.len());
+    let mut i = 0;
+    while i < raw.len() {
+        let (a, b, mut w) = raw[i];
+        let mut j = i + 1;
+        while j < raw.len() && cmp_key(&(a, b), &(raw[j].0, raw[j].1)) == Ordering::Equal {
+            w += raw[j].2;
+            j += 1;
+        }
+        i = j;
+        if w == 0 {
+            continue;
+        }
+        let e1 = b[0] - a[0];
+        let e2 = b[1] - a[1];
+        out.push(Edge {
+            a,
+            b,
+            e1,
+            e2,
+            m: if e2 > 0.0 { e1 / e2 } else { 0.0 },
+            w: w as f64,
+            xmin: a[0].min(b[0]),
+            xmax: a[0].max(b[0]),
+        });
+    }
+    out
+}
+
+/// What one non-horizontal edge contributes along one horizontal line `y = p₂`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct RowCtx {
+    /// Window start in the kernel's y coordinate `s = p₂ − y`.
+    sl: f64,
+    /// Window end.
+    sr: f64,
+    /// `β − sl` (distance in `s` from the edge start to the window start).
+    dl: f64,
+    /// `m (sr − sl)`: the change of `x` across the window.
+    dx_win: f64,
+    /// Contribution when the whole windowed edge lies at `x ≤ p₁ − R` (then `C ≡ 1`):
+    /// `−(C(sr) − C(sl))`.
+    pub far: f64,
+}
+
+impl RowCtx {
+    /// The row context of a canonical non-horizontal edge at `β = p₂ − a₂`; `None` if the
+    /// edge's y-range does not meet `(p₂ − R, p₂ + R)`.
+    #[inline]
+    pub fn new(k: &Bspline1, e: &Edge, beta: f64) -> Option<RowCtx> {
+        let r = k.radius;
+        let sl = (beta - e.e2).max(-r);
+        let sr = beta.min(r);
+        if !(sl < sr) {
+            return None;
+        }
+        Some(RowCtx {
+            sl,
+            sr,
+            dl: beta - sl,
+            dx_win: e.m * (sr - sl),
+            far: -(k.c(sr) - k.c(sl)),
+        })
+    }
+
+    /// Kernel x coordinates `(x(sl), x(sr))` of the windowed edge for `α = p₁ − a₁`.
+    #[inline]
+    pub fn xs(&self, e: &Edge, alpha: f64) -> (f64, f64) {
+        let xl = alpha - e.m * self.dl;
+        (xl, xl + self.dx_win)
+    }
+
+    /// True when the windowed edge lies entirely at `x ≥ R` (kernel coordinates), i.e. the
+    /// exact far-left shortcut applies and the contribution is [`RowCtx::far`].
+    #[inline]
+    pub fn is_far_left(&self, e: &Edge, alpha: f64, r: f64) -> bool {
+        let (xl, xr) = self.xs(e, alpha);
+        xl.min(xr) >= r
+    }
+
+    /// True when the windowed edge lies entirely at `x ≤ −R` (contribution 0).
+    #[inline]
+    pub fn is_far_right(&self, e: &Edge, alpha: f64, r: f64) -> bool {
+        let (xl, xr) = self.xs(e, alpha);
+        xl.max(xr) <= -r
+    }
+
+    /// `E(a,b)(p)` of the canonical edge (without the multiplicity), for `α = p₁ − a₁`:
+    /// `E = −∫_{sl}^{sr} C(x(s)) B(s) ds`, `x(s) = x(sl) + m (s − sl)`.
+    #[inline]
+    pub fn value(&self, k: &Bspline1, e: &Edge, alpha: f64) -> f64 {
+        let r = k.radius;
+        let (xl, xr) = self.xs(e, alpha);
+        let (xmin, xmax) = if xl <= xr { (xl, xr) } else { (xr, xl) };
+        if xmin >= r {
+            return self.far;
+        }
+        if xmax <= -r {
+            return 0.0;
+        }
+        let m = e.m;
+        let (sl, sr) = (self.sl, self.sr);
+        // Split [sl, sr] at x = ±R into: C ≡ 1 part (closed form), C ≡ 0 part, middle part.
+        let (lo, hi, closed) = if m == 0.0 {
+            (sl, sr, 0.0)
+        } else {
+            let s_at = |x: f64| (sl + (x - xl) / m).clamp(sl, sr);
+            let s_r = s_at(r);
+            let s_l = s_at(-r);
+            if m > 0.0 {
+                (s_l, s_r, -(k.c(sr) - k.c(s_r)))
+            } else {
+                (s_r, s_l, -(k.c(s_r) - k.c(sl)))
+            }
+        };
+        if !(lo < hi) {
+            return closed;
+        }
+        // Breakpoints: interior y knots and interior x-knot crossings inside (lo, hi).
+        let d = k.degree;
+        let mut bp = [0.0f64; 2 * MAX_DEGREE + 4];
+        let mut n = 0;
+        bp[n] = lo;
+        n += 1;
+        for j in 1..=d {
+            let kj = k.knot(j);
+            if kj > lo && kj < hi {
+                bp[n] = kj;
+                n += 1;
+            }
+            if m != 0.0 {
+                let s = sl + (kj - xl) / m;
+                if s > lo && s < hi {
+                    bp[n] = s;
+                    n += 1;
+                }
+            }
+        }
+        bp[n] = hi;
+        n += 1;
+        let pts = &mut bp[..n];
+        // insertion sort (n ≤ 2d + 2)
+        for i in 1..pts.len() {
+            let v = pts[i];
+            let mut j = i;
+            while j > 0 && pts[j - 1] > v {
+                pts[j] = pts[j - 1];
+                j -= 1;
+            }
+            pts[j] = v;
+        }
+        let mut total = 0.0;
+        for w in pts.windows(2) {
+            let (u0, u1) = (w[0], w[1]);
+            if !(u1 > u0) {
+                continue;
+            }
+            let mid = 0.5 * (u0 + u1);
+            let half = 0.5 * (u1 - u0);
+            let jy = k.piece(mid);
+            let jx = k.piece(xl + m * (mid - sl));
+            let mut acc = 0.0;
+            for (xi, wi) in k.gl_nodes.iter().zip(&k.gl_weights) {
+                let s = mid + half * xi;
+                let x = xl + m * (s - sl);
+                acc += wi * k.c_in(jx, x) * k.b_in(jy, s);
+            }
+            total += half * acc;
+        }
+        closed - total
+    }
+}
+
+/// `(∫B(x)B(y), ∫B'(x)B(y), ∫B(x)B'(y))` over `t ∈ [0, 1]` for a canonical edge,
+/// `x = α − t e₁`, `y = β − t e₂`.
+fn edge_derivative_integrals(k: &Bspline1, e: &Edge, alpha: f64, beta: f64) -> [f64; 3] {
+    let r = k.radius;
+    let window = |c: f64, v: f64| -> Option<(f64, f64)> {
+        if v == 0.0 {
+            if c > -r && c < r {
+                Some((0.0, 1.0))
+            } else {
+                None
+            }
+        } else {
+            let t0 = (c - r) / v;
+            let t1 = (c + r) / v;
+            let (lo, hi) = if t0 <= t1 { (t0, t1) } else { (t1, t0) };
+            Some((lo.max(0.0), hi.min(1.0)))
+        }
+    };
+    let Some((xl, xh)) = window(alpha, e.e1) else {
+        return [0.0; 3];
+    };
+    let Some((yl, yh)) = window(beta, e.e2) else {
+        return [0.0; 3];
+    };
+    let lo = xl.max(yl);
+    let hi = xh.min(yh);
+    if !(lo < hi) {
+        return [0.0; 3];
+    }
+    let d = k.degree;
+    let mut bp = [0.0f64; 2 * MAX_DEGREE + 4];
+    let mut n = 0;
+    bp[n] = lo;
+    n += 1;
+    for j in 1..=d {
+        let kj = k.knot(j);
+        if e.e1 != 0.0 {
+            let t = (alpha - kj) / e.e1;
+            if t > lo && t < hi {
+                bp[n] = t;
+                n += 1;
+            }
+        }
+        if e.e2 != 0.0 {
+            let t = (beta - kj) / e.e2;
+            if t > lo && t < hi {
+                bp[n] = t;
+                n += 1;
+            }
+        }
+    }
+    bp[n] = hi;
+    n += 1;
+    let pts = &mut bp[..n];
+    pts.sort_by(f64::total_cmp);
+    let mut out = [0.0; 3];
+    for w in pts.windows(2) {
+        let (u0, u1) = (w[0], w[1]);
+        if !(u1 > u0) {
+            continue;
+        }
+        let mid = 0.5 * (u0 + u1);
+        let half = 0.5 * (u1 - u0);
+        let jx = k.piece(alpha - mid * e.e1);
+        let jy = k.piece(beta - mid * e.e2);
+        let mut acc = [0.0; 3];
+        for (xi, wi) in k.gl_nodes.iter().zip(&k.gl_weights) {
+            let t = mid + half * xi;
+            let x = alpha - t * e.e1;
+            let y = beta - t * e.e2;
+            let bx = k.b_in(jx, x);
+            let by = k.b_in(jy, y);
+            acc[0] += wi * bx * by;
+            acc[1] += wi * k.db_in(jx, x) * by;
+            acc[2] += wi * bx * k.db_in(jy, y);
+        }
+        for i in 0..3 {
+            out[i] += half * acc[i];
+        }
+    }
+    out
+}
+
+/// Edges binned by horizontal bands of their R-grown y-ranges.
+#[derive(Debug, Clone, Default)]
+struct EdgeIndex {
+    y0: f64,
+    inv_bh: f64,
+    bins: Vec<Vec<u32>>,
+}
+
+impl EdgeIndex {
+    fn build(edges: &[Edge], r: f64) -> EdgeIndex {
+        if edges.is_empty() {
+            return EdgeIndex::default();
+        }
+        let ylo = edges.iter().map(|e| e.a[1]).fold(f64::INFINITY, f64::min) - r;
+        let yhi = edges
+            .iter()
+            .map(|e| e.b[1])
+            .fold(f64::NEG_INFINITY, f64::max)
+            + r;
+        let nb = (edges.len() / 2).clamp(1, 2048);
+        let bh = (yhi - ylo) / nb as f64;
+        let inv_bh = if bh > 0.0 && bh.is_finite() {
+            1.0 / bh
+        } else {
+            0.0
+        };
+        let mut bins = vec![Vec::new(); nb];
+        let bin_of = |y: f64| -> usize {
+            let b = ((y - ylo) * inv_bh).floor();
+            if b <= 0.0 {
+                0
+            } else if b >= (nb - 1) as f64 {
+                nb - 1
+            } else {
+                b as usize
+            }
+        };
+        for (i, e) in edges.iter().enumerate() {
+            for bin in &mut bins[bin_of(e.a[1] - r)..=bin_of(e.b[1] + r)] {
+                bin.push(i as u32);
+            }
+        }
+        EdgeIndex {
+            y0: ylo,
+            inv_bh,
+            bins,
+        }
+    }
+
+    /// Indices of the edges whose R-grown y-range may contain `y` (in edge order).
+    fn candidates(&self, y: f64) -> &[u32] {
+        let nb = self.bins.len();
+        if nb == 0 || y.is_nan() {
+            return &[];
+        }
+        let b = ((y - self.y0) * self.inv_bh).floor();
+        if b < 0.0 {
+            &[]
+        } else if b >= nb as f64 {
+            // y beyond the top bin: the top bin still holds every edge reaching it
+            &self.bins[nb - 1]
+        } else {
+            &self.bins[b as usize]
+        }
+    }
+}
+
+/// Counters of one raster evaluation ([`AreaSpline::sample_with_stats`]).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct RasterStats {
+    /// Number of samples in the grid.
+    pub pixels: usize,
+    /// Number of exact per-edge evaluations (pixels inside an edge's R-grown band).
+    pub direct_evaluations: usize,
+    /// Number of per-row constants added to the carry arrays (far-left shortcut).
+    pub row_carries: usize,
+}
+
+impl RasterStats {
+    /// Average number of edges evaluated exactly per pixel.
+    pub fn edges_per_pixel(&self) -> f64 {
+        if self.pixels == 0 {
+            0.0
+        } else {
+            self.direct_evaluations as f64 / self.pixels as f64
+        }
+    }
+}
+
+/// The Implicit Area Spline of a set of oriented rings: `G_P = χ_P * K ∈ [0, 1]`,
+/// boundary `F = G − 1/2 = 0`.
+///
+/// Rings are closed implicitly (no repeated first vertex); a ring with positive shoelace area
+/// `A = ½ Σ (x_i y_{i+1} − x_{i+1} y_i)` adds its region, a negative one (a hole) subtracts
+/// it. Self-intersecting or overlapping rings are allowed: the field is then the kernel
+/// smoothing of the winding number (which may leave `[0, 1]`).
+///
+/// The edges of all rings are merged into a multiset of undirected edges in canonical
+/// orientation with integer multiplicities, sorted; an edge traversed in both directions
+/// cancels before any evaluation. Two splines with the same edge multiset therefore evaluate
+/// bit for bit the same, which makes [`AreaSpline::sum`] of a partition identical to the
+/// whole.
+///
+/// ```
+/// use nalgebra::Point2;
+/// use neusoga_areaspline::{AreaSpline, Field, Kernel};
+/// let square = vec![
+///     Point2::new(0.0, 0.0), Point2::new(10.0, 0.0),
+///     Point2::new(10.0, 10.0), Point2::new(0.0, 10.0),
+/// ];
+/// let g = AreaSpline::new(vec![square], Kernel::new(3, 1.0).unwrap()).unwrap();
+/// assert!((g.value(Point2::new(5.0, 5.0)) - 1.0).abs() < 1e-15);   // deep inside
+/// assert!((g.value(Point2::new(10.0, 5.0)) - 0.5).abs() < 1e-15);  // on a straight edge
+/// assert_eq!(g.value(Point2::new(20.0, 5.0)), 0.0);                // far outside
+/// assert!((g.area() - 100.0).abs() < 1e-12);
+/// ```
+#[derive(Debug, Clone)]
+pub struct AreaSpline {
+    kernel: Kernel,
+    rings: Vec<Vec<Point2<f64>>>,
+    edges: Vec<Edge>,
+    index: EdgeIndex,
+    area: f64,
+    centroid: Option<Point2<f64>>,
+}
+
+/// Checks and cleans one ring: finite coordinates, consecutive repeats dropped (also a repeated
+/// first vertex at the end), at least three distinct vertices and a non-zero area.
+fn clean_ring(i: usize, ring: &[Point2<f64>]) -> Result<Vec<Point2<f64>>, SplineError> {
+    for (v, p) in ring.iter().enumerate() {
+        if !(p.x.is_finite() && p.y.is_finite()) {
+            return Err(SplineError::NonFinite {
+                ring: i,
+                vertex: v,
+                x: p.x,
+                y: p.y,
+            });
+        }
+    }
+    let mut out: Vec<Point2<f64>> = Vec::with_capacity(ring.len());
+    for p in ring {
+        if out.last() != Some(p) {
+            out.push(*p);
+        }
+    }
+    while out.len() > 1 && out.first() == out.last() {
+        out.pop();
+    }
+    let mut distinct = out.clone();
+    distinct.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    distinct.dedup();
+    if distinct.len() < 3 {
+        return Err(SplineError::TooFewVertices {
+            ring: i,
+            distinct: distinct.len(),
+        });
+    }
+    let area = shoelace(&out);
+    let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+    for p in &out {
+        x0 = x0.min(p.x);
+        y0 = y0.min(p.y);
+        x1 = x1.max(p.x);
+        y1 = y1.max(p.y);
+    }
+    let diagonal = ((x1 - x0).powi(2) + (y1 - y0).powi(2)).sqrt();
+    if !(area.abs() > 1e-12 * diagonal * diagonal) || !area.is_finite() {
+        return Err(SplineError::ZeroArea {
+            ring: i,
+            area,
+            diagonal,
+        });
+    }
+    Ok(out)
+}
+
+/// The signed shoelace area `½ Σ (x_i y_{i+1} − x_{i+1} y_i)` of a closed ring (computed
+/// relative to its first vertex for accuracy). Positive for outer rings in this crate's
+/// convention.
+pub fn shoelace(ring: &[Point2<f64>]) -> f64 {
+    if ring.len() < 3 {
+        return 0.0;
+    }
+    let o = ring[0];
+    let mut s = 0.0;
+    for i in 1..ring.len() - 1 {
+        let p = ring[i] - o;
+        let q = ring[i + 1] - o;
+        s += p.x * q.y - q.x * p.y;
+    }
+    0.5 * s
+}
+
+impl AreaSpline {
+    /// The area spline of `rings` (outer rings positive, holes negative shoelace area) with
+    /// kernel `kernel`.
+    ///
+    /// Consecutive repeated vertices (and a repeated first vertex at the end) are dropped.
+    /// Errors: a ring with fewer than three distinct vertices, a non-finite coordinate, or a
+    /// zero area (`|A| ≤ 10⁻¹² · diagonal²`). An empty ring list gives `G ≡ 0`.
+    pub fn new(rings: Vec<Vec<Point2<f64>>>, kernel: Kernel) -> Result<AreaSpline, SplineError> {
+        let mut clean = Vec::with_capacity(rings.len());
+        for (i, r) in rings.iter().enumerate() {
+            clean.push(clean_ring(i, r)?);
+        }
+        let mut raw = Vec::new();
+        for r in &clean {
+            for i in 0..r.len() {
+                let p = r[i];
+                let q = r[(i + 1) % r.len()];
+                raw.push(canonical([p.x, p.y], [q.x, q.y]));
+            }
+        }
+        Ok(AreaSpline::from_parts(kernel, clean, merge_edges(raw)))
+    }
+
+    fn from_parts(kernel: Kernel, rings: Vec<Vec<Point2<f64>>>, edges: Vec<Edge>) -> AreaSpline {
+        let index = EdgeIndex::build(&edges, kernel.radius());
+        // Area and centroid from the merged edge multiset, relative to a reference point.
+        let (area, centroid) = if edges.is_empty() {
+            (0.0, None)
+        } else {
+            let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+            for e in &edges {
+                x0 = x0.min(e.xmin);
+                x1 = x1.max(e.xmax);
+                y0 = y0.min(e.a[1]);
+                y1 = y1.max(e.b[1]);
+            }
+            let o = [0.5 * (x0 + x1), 0.5 * (y0 + y1)];
+            let (mut a2, mut mx, mut my) = (0.0, 0.0, 0.0);
+            for e in &edges {
+                let (ax, ay) = (e.a[0] - o[0], e.a[1] - o[1]);
+                let (bx, by) = (e.b[0] - o[0], e.b[1] - o[1]);
+                let cr = e.w * (ax * by - bx * ay);
+                a2 += cr;
+                mx += (ax + bx) * cr;
+                my += (ay + by) * cr;
+            }
+            let area = 0.5 * a2;
+            let c = if area != 0.0 {
+                Some(Point2::new(
+                    o[0] + mx / (6.0 * area),
+                    o[1] + my / (6.0 * area),
+                ))
+            } else {
+                None
+            };
+            (area, c)
+        };
+        AreaSpline {
+            kernel,
+            rings,
+            edges,
+            index,
+            area,
+            centroid,
+        }
+    }
+
+    /// The exact sum `Σ G_i` of splines with the same kernel, as one spline whose edge
+    /// multiset is the merged multiset of the parts: boundaries shared by two parts in
+    /// opposite directions cancel exactly before any evaluation, so the sum of a partition
+    /// equals the whole's spline bit for bit (when the parts' outer edges are the whole's
+    /// edges). The rings are concatenated.
+    pub fn sum(parts: &[AreaSpline]) -> Result<AreaSpline, SplineError> {
+        let first = parts.first().ok_or(SplineError::NoParts {
+            operation: "AreaSpline::sum",
+        })?;
+        let mut raw = Vec::new();
+        let mut rings = Vec::new();
+        for (i, p) in parts.iter().enumerate() {
+            if p.kernel != first.kernel {
+                return Err(SplineError::KernelMismatch {
+                    index: i,
+                    degree: p.kernel.degree(),
+                    h: p.kernel.h(),
+                    expected_degree: first.kernel.degree(),
+                    expected_h: first.kernel.h(),
+                });
+            }
+            for e in &p.edges {
+                let w = e.w as i64;
+                raw.push((e.a, e.b, w));
+            }
+            rings.extend(p.rings.iter().cloned());
+        }
+        Ok(AreaSpline::from_parts(
+            first.kernel.clone(),
+            rings,
+            merge_edges(raw),
+        ))
+    }
+
+    /// The kernel.
+    pub fn kernel(&self) -> &Kernel {
+        &self.kernel
+    }
+
+    /// The (cleaned) rings, in input order.
+    pub fn rings(&self) -> &[Vec<Point2<f64>>] {
+        &self.rings
+    }
+
+    /// Number of distinct undirected edges after merging (cancelled edges removed).
+    pub fn edge_count(&self) -> usize {
+        self.edges.len()
+    }
+
+    /// The merged edges as `(a, b, multiplicity)` in canonical orientation (`a` before `b`
+    /// in `(y, x)` order): `G = Σ multiplicity · E(a, b)`.
+    pub fn edges(&self) -> Vec<(Point2<f64>, Point2<f64>, i64)> {
+        self.edges
+            .iter()
+            .map(|e| {
+                (
+                    Point2::new(e.a[0], e.a[1]),
+                    Point2::new(e.b[0], e.b[1]),
+                    e.w as i64,
+                )
+            })
+            .collect()
+    }
+
+    /// `∫G` over the plane, which equals the (winding-number weighted) area of the rings:
+    /// the sum of their shoelace areas.
+    pub fn area(&self) -> f64 {
+        self.area
+    }
+
+    /// The centroid of the region (which is also the centroid of `G`, the kernel being
+    /// symmetric); `None` when the total area is zero.
+    pub fn centroid(&self) -> Option<Point2<f64>> {
+        self.centroid
+    }
+
+    /// The support of `G`: the bounding box of the edges grown by `R`, as `(min, max)`;
+    /// `None` without edges.
+    pub fn support(&self) -> Option<(Point2<f64>, Point2<f64>)> {
+        if self.edges.is_empty() {
+            return None;
+        }
+        let r = self.kernel.radius();
+        let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+        for e in &self.edges {
+            x0 = x0.min(e.xmin);
+            x1 = x1.max(e.xmax);
+            y0 = y0.min(e.a[1]);
+            y1 = y1.max(e.b[1]);
+        }
+        Some((Point2::new(x0 - r, y0 - r), Point2::new(x1 + r, y1 + r)))
+    }
+
+    /// `E(a,b)(p) = −e₂ ∫₀¹ C(α − t e₁) B(β − t e₂) dt` of one directed edge `a → b`, exact
+    /// (the building block of `G = Σ_edges E`). `E(b,a) = −E(a,b)` bit for bit.
+    pub fn edge_value(kernel: &Kernel, a: Point2<f64>, b: Point2<f64>, p: Point2<f64>) -> f64 {
+        let (ca, cb, sign) = canonical([a.x, a.y], [b.x, b.y]);
+        let e = merge_edges(vec![(ca, cb, 1)]);
+        let Some(e) = e.first() else { return 0.0 };
+        if !(e.e2 > 0.0) {
+            return 0.0;
+        }
+        let k = &kernel.b;
+        match RowCtx::new(k, e, p.y - e.a[1]) {
+            Some(ctx) => sign as f64 * ctx.value(k, e, p.x - e.a[0]),
+            None => 0.0,
+        }
+    }
+
+    /// Samples `G` on `grid`, exactly: for each non-horizontal edge only the samples inside
+    /// its R-grown band are evaluated; samples further right on those rows receive the
+    /// edge's exact far-left constant through a per-row carry and prefix sum (DESIGN §4).
+    ///
+    /// The result, indexed `[row, col]`, equals point evaluation at
+    /// [`Grid::point`]`(row, col)` up to floating-point summation order: each term is
+    /// bit-identical, and the sums agree to a few ulps of the number of edges (tested
+    /// ≤ 10⁻¹² absolute). Parallel over row bands with the `parallel` feature; the output does
+    /// not depend on the number of threads.
+    pub fn sample(&self, grid: &Grid) -> Result<Array2<f64>, SplineError> {
+        self.sample_with_stats(grid).map(|(a, _)| a)
+    }
+
+    /// [`AreaSpline::sample`] plus counters of the work done.
+    pub fn sample_with_stats(
+        &self,
+        grid: &Grid,
+    ) -> Result<(Array2<f64>, RasterStats), SplineError> {
+        grid.validate()?;
+        let (rows, cols) = (grid.rows, grid.cols);
+        let mut buf = vec![0.0f64; rows * cols];
+        const BAND: usize = 16;
+        let band_len = BAND * cols;
+        let work = |(bi, chunk): (usize, &mut [f64])| -> RasterStats {
+            let r0 = bi * BAND;
+            let nr = chunk.len() / cols;
+            self.sample_band(grid, r0, nr, chunk)
+        };
+        #[cfg(feature = "parallel")]
+        let stats: Vec<RasterStats> = {
+            use rayon::prelude::*;
+            buf.par_chunks_mut(band_len).enumerate().map(work).collect()
+        };
+        #[cfg(not(feature = "parallel"))]
+        let stats: Vec<RasterStats> = buf.chunks_mut(band_len).enumerate().map(work).collect();
+        let mut total = RasterStats {
+            pixels: rows * cols,
+            ..RasterStats::default()
+        };
+        for s in stats {
+            total.direct_evaluations += s.direct_evaluations;
+            total.row_carries += s.row_carries;
+        }
+        let arr = Array2::from_shape_vec((rows, cols), buf).map_err(|_| SplineError::Grid {
+            reason: "the grid is too large",
+            x0: grid.x0,
+            y0: grid.y0,
+            dx: grid.dx,
+            dy: grid.dy,
+            cols,
+            rows,
+        })?;
+        Ok((arr, total))
+    }
+
+    /// Evaluates rows `r0 .. r0 + nr` into `out` (row-major, `nr × cols`).
+    fn sample_band(&self, grid: &Grid, r0: usize, nr: usize, out: &mut [f64]) -> RasterStats {
+        let k = &*self.kernel.b;
+        let r = k.radius;
+        let cols = grid.cols;
+        let mut carry = vec![0.0f64; nr * cols];
+        let mut stats = RasterStats::default();
+        let yb0 = grid.y(r0);
+        let yb1 = grid.y(r0 + nr - 1);
+        for e in &self.edges {
+            if !(e.e2 > 0.0) {
+                continue;
+            }
+            // rows whose y lies in (a.y − R, b.y + R); a generous range, RowCtx decides.
+            if e.b[1] + r < yb0 || e.a[1] - r > yb1 {
+                continue;
+            }
+            let lo = (((e.a[1] - r - grid.y0) / grid.dy).floor() - 1.0).max(r0 as f64);
+            let hi = (((e.b[1] + r - grid.y0) / grid.dy).ceil() + 1.0).min((r0 + nr - 1) as f64);
+            if !(lo <= hi) {
+                continue;
+            }
+            for row in lo as usize..=hi as usize {
+                let beta = grid.y(row) - e.a[1];
+                let Some(ctx) = RowCtx::new(k, e, beta) else {
+                    continue;
+                };
+                let alpha_of = |c: usize| grid.x(c) - e.a[0];
+                // first column that is not far-right, first column that is far-left
+                let (ox0, ox1) = ctx.xs(e, 0.0);
+                let off_min = ox0.min(ox1);
+                let off_max = ox0.max(ox1);
+                let c_lo = first_col(cols, (e.a[0] - r - off_max - grid.x0) / grid.dx, |c| {
+                    !ctx.is_far_right(e, alpha_of(c), r)
+                });
+                let c_far = first_col(cols, (e.a[0] + r - off_min - grid.x0) / grid.dx, |c| {
+                    ctx.is_far_left(e, alpha_of(c), r)
+                })
+                .max(c_lo);
+                let base = (row - r0) * cols;
+                let orow = &mut out[base..base + cols];
+                for c in c_lo..c_far {
+                    orow[c] += e.w * ctx.value(k, e, alpha_of(c));
+                }
+                stats.direct_evaluations += c_far - c_lo;
+                if c_far < cols && ctx.far != 0.0 {
+                    carry[base + c_far] += e.w * ctx.far;
+                    stats.row_carries += 1;
+                }
+            }
+        }
+        for i in 0..nr {
+            let base = i * cols;
+            let mut acc = 0.0;
+            for c in 0..cols {
+                acc += carry[base + c];
+                out[base + c] += acc;
+            }
+        }
+        stats
+    }
+
+    /// Sum over the candidate edges at `p` of `f(edge, α, β)`.
+    #[inline]
+    fn for_candidates(&self, p: Point2<f64>, mut f: impl FnMut(&Edge, f64, f64)) {
+        for &i in self.index.candidates(p.y) {
+            let e = &self.edges[i as usize];
+            f(e, p.x - e.a[0], p.y - e.a[1]);
+        }
+    }
+}
+
+/// The first column `c ∈ [0, cols]` where the monotone predicate `pred` (false … false
+/// true … true) holds, starting the search from the estimate `est`; `cols` if none.
+#[inline]
+fn first_col(cols: usize, est: f64, pred: impl Fn(usize) -> bool) -> usize {
+    let mut c = if est.is_nan() {
+        0
+    } else {
+        est.ceil().clamp(0.0, cols as f64) as usize
+    };
+    while c > 0 && pred(c - 1) {
+        c -= 1;
+    }
+    while c < cols && !pred(c) {
+        c += 1;
+    }
+    c
+}
+
+impl Field for AreaSpline {
+    /// `G(p)`, exact (closed form), touching only the edges whose R-grown y-range contains
+    /// `p.y`; those entirely at `x ≤ p.x − R` cost two CDF evaluations (far-left shortcut).
+    fn value(&self, p: Point2<f64>) -> f64 {
+        let k = &*self.kernel.b;
+        let mut sum = 0.0;
+        self.for_candidates(p, |e, alpha, beta| {
+            if e.e2 > 0.0 {
+                if let Some(ctx) = RowCtx::new(k, e, beta) {
+                    sum += e.w * ctx.value(k, e, alpha);
+                }
+            }
+        });
+        sum
+    }
+
+    /// `∇G = Σ (−e₂, e₁) ∫₀¹ B(α − t e₁) B(β − t e₂) dt`, exact.
+    fn gradient(&self, p: Point2<f64>) -> Vector2<f64> {
+        let k = &*self.kernel.b;
+        let r = k.radius;
+        let mut g = Vector2::zeros();
+        self.for_candidates(p, |e, alpha, beta| {
+            if alpha - e.xmax + e.a[0] >= r || alpha - e.xmin + e.a[0] <= -r {
+                return;
+            }
+            let [bb, _, _] = edge_derivative_integrals(k, e, alpha, beta);
+            g.x += e.w * (-e.e2) * bb;
+            g.y += e.w * e.e1 * bb;
+        });
+        g
+    }
+
+    /// `H₁₁ = Σ −e₂ ∫B′(x)B(y)`, `H₁₂ = Σ −e₂ ∫B(x)B′(y)`, `H₂₂ = Σ e₁ ∫B(x)B′(y)`, exact.
+    /// For degree 0 this is the pointwise (almost everywhere) Hessian, identically 0.
+    fn hessian(&self, p: Point2<f64>) -> Matrix2<f64> {
+        let k = &*self.kernel.b;
+        let r = k.radius;
+        let (mut h11, mut h12, mut h22) = (0.0, 0.0, 0.0);
+        if k.degree == 0 {
+            return Matrix2::zeros();
+        }
+        self.for_candidates(p, |e, alpha, beta| {
+            if alpha - e.xmax + e.a[0] >= r || alpha - e.xmin + e.a[0] <= -r {
+                return;
+            }
+            let [_, dbb, bdb] = edge_derivative_integrals(k, e, alpha, beta);
+            h11 += e.w * (-e.e2) * dbb;
+            h12 += e.w * (-e.e2) * bdb;
+            h22 += e.w * e.e1 * bdb;
+        });
+        Matrix2::new(h11, h12, h12, h22)
+    }
+}
+
+/// Samples any [`Field`] on `grid` point by point (parallel with the `parallel` feature),
+/// indexed `[row, col]`. For an [`AreaSpline`] prefer [`AreaSpline::sample`], which is much
+/// faster.
+pub fn sample_field<F: Field + Sync + ?Sized>(
+    field: &F,
+    grid: &Grid,
+) -> Result<Array2<f64>, SplineError> {
+    grid.validate()?;
+    let (rows, cols) = (grid.rows, grid.cols);
+    let mut buf = vec![0.0f64; rows * cols];
+    let work = |(r, row): (usize, &mut [f64])| {
+        for (c, v) in row.iter_mut().enumerate() {
+            *v = field.value(grid.point(r, c));
+        }
+    };
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        buf.par_chunks_mut(cols).enumerate().for_each(work);
+    }
+    #[cfg(not(feature = "parallel"))]
+    buf.chunks_mut(cols).enumerate().for_each(work);
+    Array2::from_shape_vec((rows, cols), buf).map_err(|_| SplineError::Grid {
+        reason: "the grid is too large",
+        x0: grid.x0,
+        y0: grid.y0,
+        dx: grid.dx,
+        dy: grid.dy,
+        cols,
+        rows,
+    })
+}
