@@ -1,0 +1,307 @@
+//! From a mask to oriented control polygons: trace, drop, resample, fuse, simplify.
+
+use nalgebra::Point2;
+use ndarray::ArrayView2;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{check_nonneg, check_positive, GeomError};
+use crate::refine::{choose_bases, simplify_all, Curve, CurveSource};
+use crate::smooth::{fuse, resample_closed, Fusion, FusionOptions};
+use crate::trace::{trace, Connectivity, Contour, TraceOptions};
+
+/// All parameters of the geometry stage, with the paper's defaults.
+///
+/// Construct with struct update syntax: `GeometryOptions { dp_tolerance: 0.5, ..Default::default() }`.
+/// Lengths are in px (pixel coordinates, DESIGN §3), areas in px².
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GeometryOptions {
+    /// Foreground connectivity used by tracing. Default [`Connectivity::Eight`].
+    pub connectivity: Connectivity,
+    /// Arc-length spacing of the resampled contour before fusion, px. Default 1.0.
+    pub resample_spacing: f64,
+    /// The coarse/fine fusion (σ_c = 6, σ_f = 1.5, τ = 2, σ_w = 3 by default).
+    pub fusion: FusionOptions,
+    /// ε_DP: Douglas–Peucker tolerance, px. Default 0.8.
+    pub dp_tolerance: f64,
+    /// Traced rings with a perimeter below this are dropped (and reported), px. Default 6.0
+    /// (a 2×2 block has perimeter 6.83, a single pixel 2.83).
+    pub min_ring_length: f64,
+    /// Traced rings with |area| below this are dropped (and reported), px². Default 2.0
+    /// (a single pixel's mid-edge ring has area 0.5, a 2×2 block 3.5).
+    pub min_ring_area: f64,
+    /// Add vertices where simplified rings would self-intersect, touch or cross each other, or
+    /// collapse (default `true`). With `false` the output is plain per-ring DP.
+    pub prevent_crossings: bool,
+}
+
+impl Default for GeometryOptions {
+    fn default() -> Self {
+        GeometryOptions {
+            connectivity: Connectivity::Eight,
+            resample_spacing: 1.0,
+            fusion: FusionOptions::default(),
+            dp_tolerance: 0.8,
+            min_ring_length: 6.0,
+            min_ring_area: 2.0,
+            prevent_crossings: true,
+        }
+    }
+}
+
+impl GeometryOptions {
+    /// Checks every field; the error names the first bad one.
+    pub fn validate(&self) -> Result<(), GeomError> {
+        check_positive("resample_spacing", self.resample_spacing)?;
+        self.fusion.validate()?;
+        check_nonneg("dp_tolerance", self.dp_tolerance)?;
+        check_nonneg("min_ring_length", self.min_ring_length)?;
+        check_nonneg("min_ring_area", self.min_ring_area)
+    }
+}
+
+/// Per-ring summary of the abstraction (written to `report.json` by the pipeline).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RingReport {
+    /// Index of the traced ring in [`MaskGeometry::contours`].
+    pub contour: usize,
+    /// `true` for a hole ring (negative area).
+    pub is_hole: bool,
+    /// Index of the enclosing output ring (in [`MaskGeometry::rings`]), if any.
+    pub parent: Option<usize>,
+    /// Number of traced contour points (boundary pixel edges).
+    pub contour_points: usize,
+    /// Number of resampled points the fusion ran on.
+    pub samples: usize,
+    /// Number of control vertices in the output ring.
+    pub control_vertices: usize,
+    /// Maximum distance, px, of the fine contour's samples (the traced contour's points when
+    /// `source` is [`CurveSource::Traced`]) from the control segment that replaces them: the error
+    /// bound of the abstraction with respect to the fine contour.
+    pub max_deviation: f64,
+    /// Which curve was simplified.
+    pub source: CurveSource,
+    /// Shoelace area of the output ring, px² (positive outer, negative hole).
+    pub area: f64,
+    /// Shoelace area of the traced ring, px².
+    pub contour_area: f64,
+}
+
+/// Why a traced ring was not abstracted.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum DropReason {
+    /// Perimeter below [`GeometryOptions::min_ring_length`].
+    TooShort {
+        /// Its perimeter, px.
+        length: f64,
+    },
+    /// |area| below [`GeometryOptions::min_ring_area`].
+    TooSmall {
+        /// Its |area|, px².
+        area: f64,
+    },
+    /// Its enclosing ring was dropped.
+    ParentDropped {
+        /// Index of the dropped parent in [`MaskGeometry::contours`].
+        parent: usize,
+    },
+}
+
+/// A traced ring that was dropped.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DroppedRing {
+    /// Index in [`MaskGeometry::contours`].
+    pub contour: usize,
+    /// Why.
+    pub reason: DropReason,
+}
+
+/// Output of [`abstract_mask`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MaskGeometry {
+    /// Control polygons, oriented (outer positive area, holes negative), simple, pairwise
+    /// non-crossing and non-touching (with `prevent_crossings`), parents before children.
+    pub rings: Vec<Vec<Point2<f64>>>,
+    /// One report per ring, same order.
+    pub reports: Vec<RingReport>,
+    /// Traced rings that were dropped.
+    pub dropped: Vec<DroppedRing>,
+    /// All traced rings ([`trace`]).
+    pub contours: Vec<Contour>,
+    /// Per output ring: the curve that was simplified (the hybrid curve unless a fallback was
+    /// needed, see [`RingReport::source`]).
+    pub fused: Vec<Vec<Point2<f64>>>,
+    /// Per output ring: the full fusion (coarse, fine, ε, M, W, hybrid).
+    pub fusions: Vec<Fusion>,
+}
+
+impl MaskGeometry {
+    /// Total number of control vertices.
+    pub fn control_vertices(&self) -> usize {
+        self.rings.iter().map(Vec::len).sum()
+    }
+    /// Largest [`RingReport::max_deviation`] (0 without rings).
+    pub fn max_deviation(&self) -> f64 {
+        self.reports
+            .iter()
+            .map(|r| r.max_deviation)
+            .fold(0.0, f64::max)
+    }
+}
+
+/// The geometry stage behind a trait, for pipelines that swap implementations.
+pub trait GeometryAbstractor {
+    /// Abstracts one part mask into control polygons.
+    fn abstract_mask(&self, mask: ArrayView2<bool>) -> Result<MaskGeometry, GeomError>;
+    /// Abstracts a label image of disjoint parts with shared boundaries.
+    fn abstract_partition(
+        &self,
+        labels: ArrayView2<u32>,
+    ) -> Result<crate::PartitionGeometry, GeomError>;
+}
+
+impl GeometryAbstractor for GeometryOptions {
+    fn abstract_mask(&self, mask: ArrayView2<bool>) -> Result<MaskGeometry, GeomError> {
+        abstract_mask(mask, self)
+    }
+    fn abstract_partition(
+        &self,
+        labels: ArrayView2<u32>,
+    ) -> Result<crate::PartitionGeometry, GeomError> {
+        crate::abstract_partition(labels, self)
+    }
+}
+
+/// Decides which traced rings are kept.
+pub(crate) fn drop_rings(
+    contours: &[Contour],
+    opts: &GeometryOptions,
+) -> (Vec<usize>, Vec<DroppedRing>) {
+    let mut dropped_flag = vec![false; contours.len()];
+    let mut kept = Vec::new();
+    let mut dropped = Vec::new();
+    for (i, c) in contours.iter().enumerate() {
+        let reason = if let Some(p) = c.parent.filter(|&p| dropped_flag[p]) {
+            Some(DropReason::ParentDropped { parent: p })
+        } else {
+            let length = c.length();
+            if length < opts.min_ring_length {
+                Some(DropReason::TooShort { length })
+            } else if c.signed_area.abs() < opts.min_ring_area || c.signed_area.abs() == 0.0 {
+                Some(DropReason::TooSmall {
+                    area: c.signed_area.abs(),
+                })
+            } else {
+                None
+            }
+        };
+        match reason {
+            Some(reason) => {
+                dropped_flag[i] = true;
+                dropped.push(DroppedRing { contour: i, reason });
+            }
+            None => kept.push(i),
+        }
+    }
+    (kept, dropped)
+}
+
+/// The whole geometry stage for one part mask: trace ([`trace`]), drop tiny rings, resample
+/// ([`resample_closed`]), fuse ([`fuse`]), simplify (closed-ring Douglas–Peucker,
+/// [`simplify_closed`](crate::simplify_closed)) and make the control polygons simple and
+/// pairwise disjoint.
+///
+/// Guarantees (with `prevent_crossings`, the default): every output ring is simple, has the
+/// orientation of its traced ring (outer positive, hole negative), and no two rings cross or touch.
+/// If the hybrid curve of a ring already self-intersects, crosses another ring's curve, flips or
+/// collapses (possible for thin slivers and rings ~1 px apart, since Gaussian smoothing moves
+/// curves by up to σ²·curvature/2), that ring falls back to its fine curve and then to its traced
+/// contour ([`RingReport::source`]). Vertices are then added (the farthest sample of the offending
+/// segment's span) until no simplified segment conflicts with another.
+///
+/// An empty mask gives no rings. Errors only for out-of-range options.
+///
+/// ```
+/// use ndarray::Array2;
+/// use neusoga_scalespace::{abstract_mask, GeometryOptions};
+/// let mask = Array2::from_shape_fn((64, 64), |(r, c)| {
+///     let (y, x) = (r as f64 - 31.5, c as f64 - 31.5);
+///     x * x + y * y < 25.0 * 25.0
+/// });
+/// let g = abstract_mask(mask.view(), &GeometryOptions::default()).unwrap();
+/// assert_eq!(g.rings.len(), 1);
+/// assert!(g.reports[0].control_vertices < 40 && g.reports[0].area > 0.0);
+/// ```
+pub fn abstract_mask(
+    mask: ArrayView2<bool>,
+    opts: &GeometryOptions,
+) -> Result<MaskGeometry, GeomError> {
+    opts.validate()?;
+    let contours = trace(
+        mask,
+        &TraceOptions {
+            connectivity: opts.connectivity,
+        },
+    );
+    let (kept, dropped) = drop_rings(&contours, opts);
+    let mut fusions = Vec::with_capacity(kept.len());
+    let mut curves = Vec::with_capacity(kept.len());
+    for &ci in &kept {
+        let c = &contours[ci];
+        let samples = resample_closed(&c.points, opts.resample_spacing)?;
+        let f = fuse(&samples, &opts.fusion)?;
+        let sign = if c.signed_area > 0.0 { 1 } else { -1 };
+        curves.push(Curve {
+            candidates: vec![f.hybrid.clone(), f.fine.clone(), c.points.clone()],
+            reference: vec![1, 1, 2],
+            closed: true,
+            sign,
+            min_area: (0.25 * c.signed_area.abs()).min(opts.min_ring_area.max(1e-9)),
+            level: 0,
+            keep: Vec::new(),
+        });
+        fusions.push(f);
+    }
+    if opts.prevent_crossings {
+        choose_bases(&mut curves);
+    }
+    simplify_all(&mut curves, opts.dp_tolerance, opts.prevent_crossings);
+    // ring index of each kept contour, for parent links
+    let mut ring_of = vec![None; contours.len()];
+    for (k, &ci) in kept.iter().enumerate() {
+        ring_of[ci] = Some(k);
+    }
+    let mut rings = Vec::with_capacity(curves.len());
+    let mut reports = Vec::with_capacity(curves.len());
+    let mut fused = Vec::with_capacity(curves.len());
+    for (k, (&ci, cu)) in kept.iter().zip(&curves).enumerate() {
+        let c = &contours[ci];
+        let ring = cu.control();
+        let source = match cu.level {
+            0 => CurveSource::Hybrid,
+            1 => CurveSource::Fine,
+            _ => CurveSource::Traced,
+        };
+        reports.push(RingReport {
+            contour: ci,
+            is_hole: c.is_hole,
+            parent: c.parent.and_then(|p| ring_of[p]),
+            contour_points: c.points.len(),
+            samples: fusions[k].hybrid.len(),
+            control_vertices: ring.len(),
+            max_deviation: cu.max_deviation(),
+            source,
+            area: crate::signed_area(&ring),
+            contour_area: c.signed_area,
+        });
+        fused.push(cu.base().to_vec());
+        rings.push(ring);
+    }
+    Ok(MaskGeometry {
+        rings,
+        reports,
+        dropped,
+        contours,
+        fused,
+        fusions,
+    })
+}
