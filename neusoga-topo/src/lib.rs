@@ -1,1 +1,409 @@
-//! Topological abstraction (components, holes, Betti numbers, cores, voids). Will hold stage T; not built yet.
+//! Topological abstraction of binary masks (stage T of NeuSOGA): connected components, holes,
+//! Betti numbers and Euler number, structural cores (centres of maximal inscribed discs), void
+//! nodes (deepest points of holes) and, optionally, the medial axis as a pixel set and a graph.
+//!
+//! # Conventions
+//!
+//! - Masks are `ndarray` boolean rasters indexed `[row, col]`; `true` is foreground.
+//! - Pixel `(row r, col c)` is the unit square `[c, c+1] × [r, r+1]` with centre
+//!   `(c + 0.5, r + 0.5)`; x grows right, y grows down. Every `center: [x, y]` in this crate is a
+//!   pixel centre in these coordinates; every `pixel: [row, col]` is an index.
+//! - Distances and radii are in pixels: the EDT (from `neusoga-edt`) gives every foreground pixel
+//!   the Euclidean distance between pixel centres to the nearest background pixel.
+//! - Foreground connectivity is 8 by default ([`Connectivity::Eight`]); the background always
+//!   uses the dual connectivity (4 for 8, 8 for 4), the pair for which `b0 − b1` equals the Euler
+//!   number of the pixel set (checked independently by [`euler_number`]).
+//! - A hole is a background component that does not touch the image border; its parent is the
+//!   foreground component enclosing it. A component lying inside a hole (a ring inside the hole
+//!   of a ring) records that hole as [`Component::enclosing_hole`].
+//! - A mask without any background pixel has an infinite EDT (SciPy semantics); its cores are
+//!   then measured to the outside of the image (`outside_is_background`), so radii stay finite.
+//! - Output order is deterministic: components and holes in raster order of their first pixel;
+//!   cores by component, then radius (largest first), then raster order; voids in hole order.
+//!
+//! # Example
+//!
+//! ```
+//! use ndarray::Array2;
+//! use neusoga_topo::{analyze, TopologyOptions};
+//!
+//! // An annulus: one component, one hole.
+//! let mut mask = Array2::from_elem((41, 41), false);
+//! for ((r, c), v) in mask.indexed_iter_mut() {
+//!     let d = ((r as f64 - 20.0).powi(2) + (c as f64 - 20.0).powi(2)).sqrt();
+//!     *v = (8.0..=18.0).contains(&d);
+//! }
+//! let t = analyze(mask.view(), &TopologyOptions::default()).unwrap();
+//! assert_eq!((t.betti.b0, t.betti.b1, t.euler), (1, 1, 0));
+//! assert_eq!(t.voids.len(), 1);
+//! assert_eq!(t.voids[0].pixel, [20, 20]); // the centre of the hole
+//! assert!(t.cores.iter().all(|c| c.component == 0));
+//! let json = t.to_json().unwrap();
+//! assert!(json.contains("\"betti\""));
+//! ```
+
+mod cores;
+mod label;
+mod medial;
+mod voids;
+
+use ndarray::ArrayView2;
+use serde::{Deserialize, Serialize};
+
+pub use cores::{local_maxima, pixel_center, Core, Peak};
+pub use label::{
+    betti_numbers, euler_number, label, Betti, BoundingBox, Component, Hole, Labelling,
+};
+pub use medial::{medial_axis, MedialAxis, MedialEdge, MedialNode, MedialNodeKind, MedialOptions};
+pub use voids::Void;
+
+/// Foreground connectivity; the background uses the dual one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Connectivity {
+    /// Edge neighbours only (background then uses 8-connectivity).
+    Four,
+    /// Edge and corner neighbours (background then uses 4-connectivity). The default.
+    #[default]
+    Eight,
+}
+
+impl Connectivity {
+    /// The connectivity used for the background.
+    pub fn dual(self) -> Self {
+        match self {
+            Connectivity::Four => Connectivity::Eight,
+            Connectivity::Eight => Connectivity::Four,
+        }
+    }
+}
+
+/// Options of the topological abstraction, in the style of lyon's `FillOptions`: build with
+/// `TopologyOptions::default()` and override fields.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TopologyOptions {
+    /// Foreground connectivity. Default [`Connectivity::Eight`].
+    pub connectivity: Connectivity,
+    /// Minimum distance in pixels between the centres of two cores of the same component.
+    /// Default 8.0 (the authors' demo). Must be finite and `>= 0`.
+    pub min_core_distance: f64,
+    /// Relative threshold: maxima with a radius below `core_threshold × (largest radius)` are
+    /// dropped, except each component's deepest point. Default 0.05. Must lie in `[0, 1]`.
+    pub core_threshold: f64,
+    /// Drop a core whose centre lies inside the disc of a kept core (kept cores are processed
+    /// from the largest radius down, so the kept one is never smaller). Default `true`.
+    pub suppress_inside_discs: bool,
+    /// Compute the medial axis ([`Topology::medial_axis`]). Default `false`.
+    pub medial_axis: bool,
+    /// Medial-axis parameters, used when `medial_axis` is set.
+    pub medial: MedialOptions,
+}
+
+impl Default for TopologyOptions {
+    fn default() -> Self {
+        Self {
+            connectivity: Connectivity::Eight,
+            min_core_distance: 8.0,
+            core_threshold: 0.05,
+            suppress_inside_discs: true,
+            medial_axis: false,
+            medial: MedialOptions::default(),
+        }
+    }
+}
+
+impl TopologyOptions {
+    /// Checks every field's range.
+    pub fn validate(&self) -> Result<(), TopoError> {
+        let d = self.min_core_distance;
+        if !d.is_finite() || d < 0.0 {
+            return Err(TopoError::InvalidOption {
+                name: "min_core_distance",
+                value: d,
+                expected: "a finite number >= 0",
+            });
+        }
+        let t = self.core_threshold;
+        if !(0.0..=1.0).contains(&t) {
+            return Err(TopoError::InvalidOption {
+                name: "core_threshold",
+                value: t,
+                expected: "a number in [0, 1]",
+            });
+        }
+        if self.medial_axis {
+            self.medial.validate()?;
+        }
+        Ok(())
+    }
+}
+
+/// Errors of this crate.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum TopoError {
+    /// The mask has no pixels.
+    #[error("empty mask: {rows}×{cols} pixels (rows × cols); a topology needs at least one pixel")]
+    EmptyMask {
+        /// Number of rows.
+        rows: usize,
+        /// Number of columns.
+        cols: usize,
+    },
+    /// Mask and distance raster differ in shape.
+    #[error("shape mismatch: mask is {mask_rows}×{mask_cols} but the EDT is {edt_rows}×{edt_cols} (rows × cols)")]
+    ShapeMismatch {
+        /// Mask rows.
+        mask_rows: usize,
+        /// Mask columns.
+        mask_cols: usize,
+        /// EDT rows.
+        edt_rows: usize,
+        /// EDT columns.
+        edt_cols: usize,
+    },
+    /// An option is out of range.
+    #[error("option `{name}` = {value} is out of range: expected {expected}")]
+    InvalidOption {
+        /// Field name.
+        name: &'static str,
+        /// The offending value.
+        value: f64,
+        /// The accepted range.
+        expected: &'static str,
+    },
+    /// The distance transform failed.
+    #[error("distance transform failed: {0}")]
+    Edt(String),
+}
+
+/// Everything stage T extracts from a mask; serialises to the `topology.json` of DESIGN §5
+/// (`betti`, `euler`, `components`, `holes`, `cores`, `voids`, plus `width`, `height`,
+/// `connectivity` and, when computed, `medial_axis`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Topology {
+    /// Mask width (columns).
+    pub width: usize,
+    /// Mask height (rows).
+    pub height: usize,
+    /// Foreground connectivity used.
+    pub connectivity: Connectivity,
+    /// Betti numbers.
+    pub betti: Betti,
+    /// Euler number `b0 − b1`.
+    pub euler: i64,
+    /// Foreground components (raster order).
+    pub components: Vec<Component>,
+    /// Holes (raster order).
+    pub holes: Vec<Hole>,
+    /// Structural cores.
+    pub cores: Vec<Core>,
+    /// One void per hole, in hole order.
+    pub voids: Vec<Void>,
+    /// The medial axis, when requested.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub medial_axis: Option<MedialAxis>,
+}
+
+impl Topology {
+    /// Pretty JSON (`topology.json`).
+    pub fn to_json(&self) -> Result<String, serde_json::Error> {
+        serde_json::to_string_pretty(self)
+    }
+
+    /// Cores of component `k`.
+    pub fn cores_of(&self, k: usize) -> impl Iterator<Item = &Core> + '_ {
+        self.cores.iter().filter(move |c| c.component == k)
+    }
+}
+
+/// The stage boundary: anything that turns a mask and its EDT into a [`Topology`].
+pub trait TopologyExtractor {
+    /// Extracts the topology of `mask` given its EDT `edt` (same shape).
+    fn extract(&self, mask: ArrayView2<bool>, edt: ArrayView2<f32>) -> Result<Topology, TopoError>;
+}
+
+/// The extractor of this crate (components, holes, cores, voids, optional medial axis).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DefaultExtractor {
+    /// Options.
+    pub options: TopologyOptions,
+}
+
+impl DefaultExtractor {
+    /// An extractor with the given options.
+    pub fn new(options: TopologyOptions) -> Self {
+        Self { options }
+    }
+}
+
+impl TopologyExtractor for DefaultExtractor {
+    fn extract(&self, mask: ArrayView2<bool>, edt: ArrayView2<f32>) -> Result<Topology, TopoError> {
+        extract_with(mask, edt, &self.options)
+    }
+}
+
+/// Computes the EDT of `mask` with `neusoga-edt` and extracts its topology.
+pub fn analyze(mask: ArrayView2<bool>, options: &TopologyOptions) -> Result<Topology, TopoError> {
+    options.validate()?;
+    check_nonempty(mask)?;
+    let edt = neusoga_edt::distance_transform(mask);
+    extract_with(mask, edt.view(), options)
+}
+
+fn check_nonempty(mask: ArrayView2<bool>) -> Result<(), TopoError> {
+    let (rows, cols) = mask.dim();
+    if rows == 0 || cols == 0 {
+        return Err(TopoError::EmptyMask { rows, cols });
+    }
+    Ok(())
+}
+
+/// Structural cores of `mask` from its EDT, with the labelling they refer to.
+pub fn cores(
+    mask: ArrayView2<bool>,
+    edt: ArrayView2<f32>,
+    options: &TopologyOptions,
+) -> Result<(Vec<Core>, Labelling), TopoError> {
+    options.validate()?;
+    check_shapes(mask, edt)?;
+    let lab = label(mask, options.connectivity);
+    let cores = cores_with(mask, edt, &lab, options);
+    Ok((cores, lab))
+}
+
+fn check_shapes(mask: ArrayView2<bool>, edt: ArrayView2<f32>) -> Result<(), TopoError> {
+    check_nonempty(mask)?;
+    if mask.dim() != edt.dim() {
+        let (mask_rows, mask_cols) = mask.dim();
+        let (edt_rows, edt_cols) = edt.dim();
+        return Err(TopoError::ShapeMismatch {
+            mask_rows,
+            mask_cols,
+            edt_rows,
+            edt_cols,
+        });
+    }
+    Ok(())
+}
+
+fn cores_with(
+    mask: ArrayView2<bool>,
+    edt: ArrayView2<f32>,
+    lab: &Labelling,
+    options: &TopologyOptions,
+) -> Vec<Core> {
+    if lab.components.is_empty() {
+        return Vec::new();
+    }
+    // A mask without background has an infinite EDT (SciPy semantics): measure the discs to the
+    // outside of the image instead, so that radii stay finite.
+    let replaced;
+    let edt = if edt.iter().any(|v| v.is_infinite()) {
+        let opts = neusoga_edt::EdtOptions {
+            outside_is_background: true,
+            ..neusoga_edt::EdtOptions::default()
+        };
+        match neusoga_edt::distance_transform_with(mask, &opts) {
+            Ok(d) => {
+                replaced = d;
+                replaced.view()
+            }
+            Err(_) => edt,
+        }
+    } else {
+        edt
+    };
+    // Largest radius over the foreground (NaN ignored).
+    let mut largest = 0.0f32;
+    for (&m, &v) in mask.iter().zip(edt.iter()) {
+        if m && v > largest {
+            largest = v;
+        }
+    }
+    let thr = (options.core_threshold * largest as f64) as f32;
+    let peaks = local_maxima(edt, thr);
+    let component_of = |p: [usize; 2]| {
+        let k = lab.labels[[p[0], p[1]]];
+        (k > 0).then(|| k as usize - 1)
+    };
+    let params = cores::CoreParams {
+        min_distance: options.min_core_distance,
+        threshold: options.core_threshold,
+        suppress_inside: options.suppress_inside_discs,
+    };
+    let mut out = cores::select_cores(&peaks, lab.components.len(), component_of, params);
+    // Components with no maximum above the threshold keep their deepest point.
+    let mut has = vec![false; lab.components.len()];
+    for c in &out {
+        has[c.component] = true;
+    }
+    let mut added = false;
+    for comp in &lab.components {
+        if has[comp.id] {
+            continue;
+        }
+        let id = comp.id as u32 + 1;
+        if let Some((pixel, v)) = voids::deepest(
+            &comp.bbox,
+            |r, c| lab.labels[[r, c]] == id,
+            |r, c| {
+                let v = edt[[r, c]];
+                if v.is_nan() {
+                    f32::NEG_INFINITY
+                } else {
+                    v
+                }
+            },
+        ) {
+            out.push(Core {
+                center: pixel_center(pixel),
+                pixel,
+                radius: v.max(0.0) as f64,
+                component: comp.id,
+            });
+            added = true;
+        }
+    }
+    if added {
+        out.sort_by(|a, b| {
+            a.component
+                .cmp(&b.component)
+                .then(b.radius.total_cmp(&a.radius))
+                .then(a.pixel[0].cmp(&b.pixel[0]))
+                .then(a.pixel[1].cmp(&b.pixel[1]))
+        });
+    }
+    out
+}
+
+/// [`DefaultExtractor::extract`] as a function.
+pub fn extract_with(
+    mask: ArrayView2<bool>,
+    edt: ArrayView2<f32>,
+    options: &TopologyOptions,
+) -> Result<Topology, TopoError> {
+    options.validate()?;
+    check_shapes(mask, edt)?;
+    let lab = label(mask, options.connectivity);
+    let cores = cores_with(mask, edt, &lab, options);
+    let voids = voids::voids(mask, &lab);
+    let medial_axis = if options.medial_axis {
+        Some(medial_axis(mask, edt, &options.medial)?)
+    } else {
+        None
+    };
+    let betti = lab.betti();
+    let (rows, cols) = mask.dim();
+    Ok(Topology {
+        width: cols,
+        height: rows,
+        connectivity: options.connectivity,
+        betti,
+        euler: betti.euler(),
+        components: lab.components,
+        holes: lab.holes,
+        cores,
+        voids,
+        medial_axis,
+    })
+}

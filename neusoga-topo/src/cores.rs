@@ -1,0 +1,331 @@
+//! Structural cores: plateau-aware local maxima of the EDT with threshold and suppression.
+
+use std::collections::HashMap;
+
+use ndarray::{ArrayView2, CowArray, Ix2};
+use serde::{Deserialize, Serialize};
+
+/// A local maximum of a distance raster: one per plateau of equal maxima.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Peak {
+    /// `[row, col]` of the plateau's most central pixel (closest to the plateau's centroid,
+    /// raster-first on ties).
+    pub pixel: [usize; 2],
+    /// The maximum value.
+    pub value: f32,
+    /// Number of pixels in the plateau (1 for a strict maximum).
+    pub plateau: usize,
+}
+
+/// A structural core: the centre of a maximal inscribed disc.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Core {
+    /// Centre `[x, y]` in pixel coordinates (the pixel centre, `(col + 0.5, row + 0.5)`).
+    pub center: [f64; 2],
+    /// `[row, col]` of the core pixel.
+    pub pixel: [usize; 2],
+    /// Radius of the inscribed disc: the EDT value at the core, in pixels.
+    pub radius: f64,
+    /// Component the core belongs to.
+    pub component: usize,
+}
+
+/// The centre `[x, y]` of pixel `[row, col]`.
+pub fn pixel_center(pixel: [usize; 2]) -> [f64; 2] {
+    [pixel[1] as f64 + 0.5, pixel[0] as f64 + 0.5]
+}
+
+/// Plateau-aware local maxima of `values` under 8-neighbourhood: every pixel `p` with
+/// `values[p] > 0`, `values[p] >= min_value` and no 8-neighbour greater than `values[p]`, where
+/// a connected (8-neighbour) plateau of equal values counts once, and only if no pixel of the
+/// plateau has a greater neighbour. Pixels outside the raster never block a maximum; NaN is
+/// never a maximum and never blocks one.
+///
+/// Output in raster order of the plateaus' first pixels.
+///
+/// ```
+/// use ndarray::array;
+/// use neusoga_topo::local_maxima;
+/// let d = array![[1.0f32, 2.0, 2.0, 1.0, 0.0], [1.0, 1.0, 1.0, 0.0, 3.0]];
+/// let p = local_maxima(d.view(), 0.0);
+/// assert_eq!(p.len(), 2); // the plateau {2, 2} and the 3
+/// assert_eq!((p[0].pixel, p[0].plateau), ([0, 1], 2));
+/// assert_eq!(p[1].pixel, [1, 4]);
+/// ```
+pub fn local_maxima(values: ArrayView2<f32>, min_value: f32) -> Vec<Peak> {
+    let std: CowArray<f32, Ix2> = values.as_standard_layout();
+    let (rows, cols) = std.dim();
+    let Some(data) = std.as_slice() else {
+        return Vec::new();
+    };
+    let thr = if min_value > 0.0 { min_value } else { 0.0 };
+    let mut peaks = Vec::new();
+    let mut flat: Vec<usize> = Vec::new();
+    if rows == 0 || cols == 0 {
+        return peaks;
+    }
+    // Separable 3×3 maximum: horizontal maxima of the rows above, at and below `r`, rolled.
+    let row = |r: usize| &data[r * cols..(r + 1) * cols];
+    let mut hu = vec![f32::NEG_INFINITY; cols];
+    let mut hc = vec![f32::NEG_INFINITY; cols];
+    let mut hd = vec![f32::NEG_INFINITY; cols];
+    hmax3(row(0), &mut hc);
+    if rows > 1 {
+        hmax3(row(1), &mut hd);
+    }
+    for r in 0..rows {
+        let cur = row(r);
+        for c in 0..cols {
+            let v = cur[c];
+            let m = hu[c].max(hc[c]).max(hd[c]);
+            // `v >= m` is false for NaN; f32::max ignores NaN neighbours.
+            if !(v >= m && v > 0.0 && v >= thr) {
+                continue;
+            }
+            if has_equal_neighbour(data, rows, cols, r, c, v) {
+                flat.push(r * cols + c);
+            } else {
+                peaks.push(Peak {
+                    pixel: [r, c],
+                    value: v,
+                    plateau: 1,
+                });
+            }
+        }
+        std::mem::swap(&mut hu, &mut hc);
+        std::mem::swap(&mut hc, &mut hd);
+        if r + 2 < rows {
+            hmax3(row(r + 2), &mut hd);
+        } else {
+            hd.fill(f32::NEG_INFINITY);
+        }
+    }
+    if !flat.is_empty() {
+        resolve_plateaus(data, rows, cols, &flat, &mut peaks);
+        peaks.sort_by_key(|p| (p.pixel[0], p.pixel[1]));
+    }
+    peaks
+}
+
+/// `out[c] = max(row[c-1], row[c], row[c+1])` (existing neighbours only).
+fn hmax3(row: &[f32], out: &mut [f32]) {
+    let n = row.len();
+    if n == 1 {
+        out[0] = row[0];
+        return;
+    }
+    out[0] = row[0].max(row[1]);
+    for c in 1..n - 1 {
+        out[c] = row[c - 1].max(row[c]).max(row[c + 1]);
+    }
+    out[n - 1] = row[n - 2].max(row[n - 1]);
+}
+
+/// Whether an 8-neighbour of `(r, c)` equals `v`.
+fn has_equal_neighbour(data: &[f32], rows: usize, cols: usize, r: usize, c: usize, v: f32) -> bool {
+    for rr in r.saturating_sub(1)..(r + 2).min(rows) {
+        for cc in c.saturating_sub(1)..(c + 2).min(cols) {
+            if (rr, cc) != (r, c) && data[rr * cols + cc] == v {
+                return true;
+            }
+        }
+    }
+    false
+}
+
+/// Flood every plateau that contains a candidate (a pixel with no greater neighbour and an equal
+/// one); keep it when none of its pixels has a greater neighbour.
+fn resolve_plateaus(data: &[f32], rows: usize, cols: usize, flat: &[usize], out: &mut Vec<Peak>) {
+    let mut seen = vec![false; rows * cols];
+    let mut stack = Vec::new();
+    let mut members = Vec::new();
+    for &start in flat {
+        if seen[start] {
+            continue;
+        }
+        let v = data[start];
+        let mut is_max = true;
+        members.clear();
+        stack.clear();
+        stack.push(start);
+        seen[start] = true;
+        while let Some(i) = stack.pop() {
+            members.push(i);
+            let (r, c) = (i / cols, i % cols);
+            for rr in r.saturating_sub(1)..(r + 2).min(rows) {
+                for cc in c.saturating_sub(1)..(c + 2).min(cols) {
+                    let j = rr * cols + cc;
+                    let w = data[j];
+                    if w > v {
+                        is_max = false;
+                    } else if w == v && !seen[j] {
+                        seen[j] = true;
+                        stack.push(j);
+                    }
+                }
+            }
+        }
+        if !is_max {
+            continue;
+        }
+        let n = members.len() as f64;
+        let (mut sr, mut sc) = (0.0, 0.0);
+        for &i in &members {
+            sr += (i / cols) as f64;
+            sc += (i % cols) as f64;
+        }
+        let (mr, mc) = (sr / n, sc / n);
+        let mut best = usize::MAX;
+        let mut best_d = f64::INFINITY;
+        for &i in &members {
+            let dr = (i / cols) as f64 - mr;
+            let dc = (i % cols) as f64 - mc;
+            let d = dr * dr + dc * dc;
+            if d < best_d || (d == best_d && i < best) {
+                best_d = d;
+                best = i;
+            }
+        }
+        out.push(Peak {
+            pixel: [best / cols, best % cols],
+            value: v,
+            plateau: members.len(),
+        });
+    }
+}
+
+/// Multi-level grid of kept cores for the suppression queries: a kept core with reach `e`
+/// (`max(min_distance, radius)`) lives on level `k` with `base·2^k <= e < base·2^(k+1)`, in a grid
+/// of cell size `base·2^(k+1)`, so a query inspects 3×3 cells per level.
+struct Suppressor {
+    base: f64,
+    levels: Vec<HashMap<(i64, i64), Vec<usize>>>,
+}
+
+impl Suppressor {
+    fn new(base: f64) -> Self {
+        Self {
+            base: base.max(1.0),
+            levels: Vec::new(),
+        }
+    }
+
+    fn level_of(&self, reach: f64) -> usize {
+        let q = (reach / self.base).max(1.0);
+        (q.log2().floor() as usize).min(60)
+    }
+
+    fn cell(&self, level: usize, p: [f64; 2]) -> (i64, i64) {
+        let size = self.base * (1u64 << (level + 1)) as f64;
+        ((p[0] / size).floor() as i64, (p[1] / size).floor() as i64)
+    }
+
+    fn insert(&mut self, idx: usize, p: [f64; 2], reach: f64) {
+        let l = self.level_of(reach);
+        while self.levels.len() <= l {
+            self.levels.push(HashMap::new());
+        }
+        let key = self.cell(l, p);
+        self.levels[l].entry(key).or_default().push(idx);
+    }
+
+    /// Whether some kept core (same component) has `p` strictly within its reach.
+    fn covered(&self, p: [f64; 2], component: usize, kept: &[(Core, f64)]) -> bool {
+        for (l, grid) in self.levels.iter().enumerate() {
+            let (cx, cy) = self.cell(l, p);
+            for dx in -1..=1 {
+                for dy in -1..=1 {
+                    if let Some(v) = grid.get(&(cx + dx, cy + dy)) {
+                        for &i in v {
+                            let (k, reach) = &kept[i];
+                            if k.component != component {
+                                continue;
+                            }
+                            let ex = k.center[0] - p[0];
+                            let ey = k.center[1] - p[1];
+                            if ex * ex + ey * ey < reach * reach {
+                                return true;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        false
+    }
+}
+
+/// Parameters of [`select_cores`] (a subset of [`crate::TopologyOptions`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct CoreParams {
+    pub min_distance: f64,
+    pub threshold: f64,
+    pub suppress_inside: bool,
+}
+
+/// Greedy selection from plateau-aware maxima: candidates sorted by radius (descending, then
+/// raster order); a candidate is dropped when a kept core of its component lies closer than
+/// `min_distance`, or (with `suppress_inside`) when its centre lies inside a kept core's disc
+/// (kept cores are never smaller); candidates below `threshold × largest radius` are dropped
+/// except the deepest of each component, so every component keeps one core.
+pub(crate) fn select_cores(
+    peaks: &[Peak],
+    n_components: usize,
+    component_of: impl Fn([usize; 2]) -> Option<usize>,
+    params: CoreParams,
+) -> Vec<Core> {
+    let mut cand: Vec<Core> = peaks
+        .iter()
+        .filter_map(|p| {
+            component_of(p.pixel).map(|component| Core {
+                center: pixel_center(p.pixel),
+                pixel: p.pixel,
+                radius: p.value as f64,
+                component,
+            })
+        })
+        .collect();
+    cand.sort_by(|a, b| {
+        b.radius
+            .total_cmp(&a.radius)
+            .then(a.pixel[0].cmp(&b.pixel[0]))
+            .then(a.pixel[1].cmp(&b.pixel[1]))
+    });
+    let largest = cand.first().map_or(0.0, |c| c.radius);
+    let thr = params.threshold * largest;
+    let mut kept: Vec<(Core, f64)> = Vec::new();
+    let mut has_core = vec![false; n_components];
+    let mut grid = Suppressor::new(params.min_distance);
+    for c in cand {
+        let first_of_component = !has_core.get(c.component).copied().unwrap_or(true);
+        if !first_of_component {
+            if c.radius < thr {
+                continue;
+            }
+            if grid.covered(c.center, c.component, &kept) {
+                continue;
+            }
+        }
+        let reach = if params.suppress_inside {
+            params.min_distance.max(c.radius)
+        } else {
+            params.min_distance
+        };
+        if let Some(h) = has_core.get_mut(c.component) {
+            *h = true;
+        }
+        if reach > 0.0 {
+            grid.insert(kept.len(), c.center, reach);
+        }
+        kept.push((c, reach));
+    }
+    let mut out: Vec<Core> = kept.into_iter().map(|(c, _)| c).collect();
+    out.sort_by(|a, b| {
+        a.component
+            .cmp(&b.component)
+            .then(b.radius.total_cmp(&a.radius))
+            .then(a.pixel[0].cmp(&b.pixel[0]))
+            .then(a.pixel[1].cmp(&b.pixel[1]))
+    });
+    out
+}

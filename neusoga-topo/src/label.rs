@@ -1,0 +1,521 @@
+//! Connected components of the foreground and of the background in one raster scan.
+//!
+//! The scan assigns provisional labels to foreground and background pixels at the same time
+//! (union–find with union by smallest label, so every set's root is the label created at its
+//! raster-first pixel) and accumulates per-label statistics (area, bounding box, border contact,
+//! the label just above the first pixel). Components, holes, parents and Betti numbers are then
+//! resolved over the labels, not over the pixels: one linear pass over the mask in all.
+
+use ndarray::{Array2, ArrayView2};
+use serde::{Deserialize, Serialize};
+
+use crate::Connectivity;
+
+/// Inclusive pixel bounding box, `[row, col]` indices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct BoundingBox {
+    /// Smallest row index.
+    pub row_min: usize,
+    /// Smallest column index.
+    pub col_min: usize,
+    /// Largest row index (inclusive).
+    pub row_max: usize,
+    /// Largest column index (inclusive).
+    pub col_max: usize,
+}
+
+impl BoundingBox {
+    fn point(r: usize, c: usize) -> Self {
+        Self {
+            row_min: r,
+            col_min: c,
+            row_max: r,
+            col_max: c,
+        }
+    }
+
+    fn merge(&mut self, o: &BoundingBox) {
+        self.row_min = self.row_min.min(o.row_min);
+        self.col_min = self.col_min.min(o.col_min);
+        self.row_max = self.row_max.max(o.row_max);
+        self.col_max = self.col_max.max(o.col_max);
+    }
+
+    /// Number of rows spanned.
+    pub fn height(&self) -> usize {
+        self.row_max - self.row_min + 1
+    }
+
+    /// Number of columns spanned.
+    pub fn width(&self) -> usize {
+        self.col_max - self.col_min + 1
+    }
+
+    /// Whether pixel `(row, col)` lies inside the box.
+    pub fn contains(&self, row: usize, col: usize) -> bool {
+        (self.row_min..=self.row_max).contains(&row) && (self.col_min..=self.col_max).contains(&col)
+    }
+}
+
+/// A connected component of the foreground.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Component {
+    /// Index of the component (raster order of its first pixel).
+    pub id: usize,
+    /// Number of pixels.
+    pub area: usize,
+    /// Bounding box.
+    pub bbox: BoundingBox,
+    /// Raster-first pixel `[row, col]`.
+    pub first_pixel: [usize; 2],
+    /// Ids of the holes whose parent is this component (raster order).
+    pub holes: Vec<usize>,
+    /// Whether the component touches the image border.
+    pub touches_border: bool,
+    /// The hole this component lies in (a ring inside the hole of a ring), if any.
+    pub enclosing_hole: Option<usize>,
+}
+
+/// A hole: a background component (dual connectivity) that does not touch the image border.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Hole {
+    /// Index of the hole (raster order of its first pixel).
+    pub id: usize,
+    /// Number of pixels.
+    pub area: usize,
+    /// Bounding box.
+    pub bbox: BoundingBox,
+    /// Raster-first pixel `[row, col]`.
+    pub first_pixel: [usize; 2],
+    /// The foreground component that encloses the hole.
+    pub component: usize,
+}
+
+/// Betti numbers of a binary mask under a connectivity pair.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+pub struct Betti {
+    /// Number of foreground components.
+    pub b0: usize,
+    /// Number of holes (bounded background components under the dual connectivity).
+    pub b1: usize,
+}
+
+impl Betti {
+    /// Euler number `b0 − b1`.
+    pub fn euler(&self) -> i64 {
+        self.b0 as i64 - self.b1 as i64
+    }
+}
+
+/// Label images and component lists of a mask.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Labelling {
+    /// `labels[[r, c]] = k + 1` for a pixel of component `k`, 0 on background.
+    pub labels: Array2<u32>,
+    /// `hole_labels[[r, c]] = j + 1` for a pixel of hole `j`, 0 elsewhere.
+    pub hole_labels: Array2<u32>,
+    /// Foreground components, in raster order of their first pixel.
+    pub components: Vec<Component>,
+    /// Holes, in raster order of their first pixel.
+    pub holes: Vec<Hole>,
+}
+
+impl Labelling {
+    /// Betti numbers of the labelled mask.
+    pub fn betti(&self) -> Betti {
+        Betti {
+            b0: self.components.len(),
+            b1: self.holes.len(),
+        }
+    }
+}
+
+/// Per-provisional-label statistics.
+struct Stat {
+    fg: bool,
+    area: usize,
+    bbox: BoundingBox,
+    border: bool,
+    /// Provisional label of the pixel above the first pixel (NONE at row 0).
+    above: u32,
+    /// Pixel where the label was created (the raster-first pixel of a root's set).
+    first: [usize; 2],
+}
+
+const NONE: u32 = u32::MAX;
+
+/// A run of equal pixels in one row: columns `start..end`.
+#[derive(Clone, Copy)]
+struct Run {
+    start: u32,
+    end: u32,
+    label: u32,
+}
+
+struct Scan {
+    rows: usize,
+    cols: usize,
+    /// All runs, row by row (each row's runs cover the row, values alternating).
+    runs: Vec<Run>,
+    /// `row_start[r]..row_start[r + 1]` are the runs of row `r`.
+    row_start: Vec<usize>,
+    parent: Vec<u32>,
+    stats: Vec<Stat>,
+}
+
+#[inline]
+fn find(parent: &mut [u32], mut x: u32) -> u32 {
+    let mut root = x;
+    while parent[root as usize] != root {
+        root = parent[root as usize];
+    }
+    while parent[x as usize] != root {
+        let next = parent[x as usize];
+        parent[x as usize] = root;
+        x = next;
+    }
+    root
+}
+
+#[inline]
+fn union(parent: &mut [u32], a: u32, b: u32) -> u32 {
+    let ra = find(parent, a);
+    let rb = find(parent, b);
+    if ra < rb {
+        parent[rb as usize] = ra;
+        ra
+    } else {
+        parent[ra as usize] = rb;
+        rb
+    }
+}
+
+/// One raster scan over runs: provisional labels for foreground runs (connectivity `conn`) and
+/// background runs (the dual connectivity), with per-label statistics. Rows alternate runs of
+/// `true` and `false`; a run's value is known from the row's first value and its parity.
+fn scan(mask: ArrayView2<bool>, conn: Connectivity) -> Scan {
+    let std = mask.as_standard_layout();
+    let (rows, cols) = std.dim();
+    let data: &[bool] = std.as_slice().unwrap_or(&[]);
+    let mut runs: Vec<Run> = Vec::new();
+    let mut row_start = Vec::with_capacity(rows + 1);
+    let mut parent: Vec<u32> = Vec::new();
+    let mut stats: Vec<Stat> = Vec::new();
+    let fg_eight = conn == Connectivity::Eight;
+    // Value of run `k` of a row = first value of the row xor parity of k.
+    let mut prev_first = false;
+    for r in 0..rows {
+        let row = &data[r * cols..(r + 1) * cols];
+        let begin = runs.len();
+        row_start.push(begin);
+        // Runs of this row.
+        let mut c = 0;
+        while c < cols {
+            let v = row[c];
+            let mut e = c + 1;
+            while e < cols && row[e] == v {
+                e += 1;
+            }
+            runs.push(Run {
+                start: c as u32,
+                end: e as u32,
+                label: NONE,
+            });
+            c = e;
+        }
+        let row_first = cols > 0 && row[0];
+        let end = runs.len();
+        let (pbegin, pend) = if r > 0 {
+            (row_start[r - 1], begin)
+        } else {
+            (0, 0)
+        };
+        let border_row = r == 0 || r + 1 == rows;
+        let mut j = pbegin;
+        for k in begin..end {
+            let v = row_first ^ ((k - begin) % 2 == 1);
+            let eight = if v { fg_eight } else { !fg_eight };
+            let (s, e) = (runs[k].start, runs[k].end);
+            let mut label = NONE;
+            let mut above = NONE;
+            if pend > pbegin {
+                while j < pend && runs[j].end <= s {
+                    j += 1;
+                }
+                // `j` is the previous-row run containing column `s`: the pixel above the run's
+                // first pixel (it matters only when it has the other value).
+                if j < pend {
+                    above = runs[j].label;
+                }
+                let mut q = if eight && j > pbegin && runs[j].start == s && s > 0 {
+                    j - 1
+                } else {
+                    j
+                };
+                while q < pend {
+                    let (ps, pe) = (runs[q].start, runs[q].end);
+                    if ps > e || (!eight && ps == e) {
+                        break;
+                    }
+                    let touches = if eight { pe >= s } else { pe > s };
+                    let pv = prev_first ^ ((q - pbegin) % 2 == 1);
+                    if touches && pv == v {
+                        let pl = runs[q].label;
+                        label = if label == NONE {
+                            pl
+                        } else if label == pl {
+                            label
+                        } else {
+                            union(&mut parent, label, pl)
+                        };
+                    }
+                    q += 1;
+                }
+            }
+            if label == NONE {
+                let l = parent.len() as u32;
+                parent.push(l);
+                stats.push(Stat {
+                    fg: v,
+                    area: 0,
+                    bbox: BoundingBox::point(r, s as usize),
+                    border: false,
+                    above,
+                    first: [r, s as usize],
+                });
+                label = l;
+            }
+            runs[k].label = label;
+            let st = &mut stats[label as usize];
+            st.area += (e - s) as usize;
+            st.border |= border_row || s == 0 || e as usize == cols;
+            st.bbox.row_max = r;
+            st.bbox.col_min = st.bbox.col_min.min(s as usize);
+            st.bbox.col_max = st.bbox.col_max.max(e as usize - 1);
+        }
+        prev_first = row_first;
+    }
+    row_start.push(runs.len());
+    Scan {
+        rows,
+        cols,
+        runs,
+        row_start,
+        parent,
+        stats,
+    }
+}
+
+/// Resolved sets: for every provisional label its root, and per root the merged statistics.
+struct Resolved {
+    /// Compact index per provisional label: component id for foreground, hole id for holes,
+    /// `NONE` for background touching the border.
+    index: Vec<u32>,
+    components: Vec<Component>,
+    holes: Vec<Hole>,
+}
+
+fn resolve(scan: &mut Scan) -> Resolved {
+    let n = scan.parent.len();
+    // Flatten: parents always have smaller labels, so one increasing sweep suffices.
+    for l in 0..n {
+        let p = scan.parent[l] as usize;
+        scan.parent[l] = scan.parent[p];
+    }
+    // Merge statistics into roots (roots come first in increasing order, children after).
+    for l in 0..n {
+        let root = scan.parent[l] as usize;
+        if root != l {
+            let (head, tail) = scan.stats.split_at_mut(l);
+            let child = &tail[0];
+            let rs = &mut head[root];
+            rs.area += child.area;
+            rs.border |= child.border;
+            rs.bbox.merge(&child.bbox);
+        }
+    }
+    let mut index = vec![NONE; n];
+    let mut components = Vec::new();
+    let mut holes = Vec::new();
+    for l in 0..n {
+        if scan.parent[l] as usize != l {
+            continue;
+        }
+        let s = &scan.stats[l];
+        let first = s.first;
+        if s.fg {
+            index[l] = components.len() as u32;
+            components.push(Component {
+                id: components.len(),
+                area: s.area,
+                bbox: s.bbox,
+                first_pixel: first,
+                holes: Vec::new(),
+                touches_border: s.border,
+                enclosing_hole: None,
+            });
+        } else if !s.border {
+            index[l] = holes.len() as u32;
+            holes.push(Hole {
+                id: holes.len(),
+                area: s.area,
+                bbox: s.bbox,
+                first_pixel: first,
+                component: 0,
+            });
+        }
+    }
+    for l in 0..n {
+        let root = scan.parent[l] as usize;
+        if root != l {
+            index[l] = index[root];
+        }
+    }
+    // Parents: the pixel above a set's raster-first pixel belongs to the enclosing set.
+    for l in 0..n {
+        if scan.parent[l] as usize != l {
+            continue;
+        }
+        let s = &scan.stats[l];
+        if s.above == NONE {
+            continue;
+        }
+        let above_root = scan.parent[s.above as usize] as usize;
+        let above_index = index[above_root];
+        if s.fg {
+            if above_index != NONE && !scan.stats[above_root].fg {
+                components[index[l] as usize].enclosing_hole = Some(above_index as usize);
+            }
+        } else if !s.border && above_index != NONE {
+            let h = index[l] as usize;
+            holes[h].component = above_index as usize;
+        }
+    }
+    for h in &holes {
+        if let Some(c) = components.get_mut(h.component) {
+            c.holes.push(h.id);
+        }
+    }
+    Resolved {
+        index,
+        components,
+        holes,
+    }
+}
+
+/// Components of the foreground (connectivity `conn`) and holes (dual connectivity), with label
+/// images, in one raster scan plus one relabelling sweep.
+///
+/// ```
+/// use ndarray::array;
+/// use neusoga_topo::{label, Connectivity};
+/// let ring = array![
+///     [true, true, true],
+///     [true, false, true],
+///     [true, true, true],
+/// ];
+/// let l = label(ring.view(), Connectivity::Eight);
+/// assert_eq!((l.components.len(), l.holes.len()), (1, 1));
+/// assert_eq!(l.holes[0].component, 0);
+/// assert_eq!(l.hole_labels[[1, 1]], 1);
+/// ```
+pub fn label(mask: ArrayView2<bool>, conn: Connectivity) -> Labelling {
+    let mut s = scan(mask, conn);
+    let res = resolve(&mut s);
+    let (rows, cols) = (s.rows, s.cols);
+    let mut labels = Array2::<u32>::zeros((rows, cols));
+    let mut hole_labels = Array2::<u32>::zeros((rows, cols));
+    if let (Some(lab), Some(hl)) = (labels.as_slice_mut(), hole_labels.as_slice_mut()) {
+        for r in 0..rows {
+            let base = r * cols;
+            for run in &s.runs[s.row_start[r]..s.row_start[r + 1]] {
+                let k = res.index[run.label as usize];
+                if k == NONE {
+                    continue;
+                }
+                let root = s.parent[run.label as usize] as usize;
+                let range = base + run.start as usize..base + run.end as usize;
+                if s.stats[root].fg {
+                    lab[range].fill(k + 1);
+                } else {
+                    hl[range].fill(k + 1);
+                }
+            }
+        }
+    }
+    Labelling {
+        labels,
+        hole_labels,
+        components: res.components,
+        holes: res.holes,
+    }
+}
+
+/// Betti numbers `b0` (foreground components under `conn`) and `b1` (holes: background
+/// components under the dual connectivity that do not touch the border), from one raster scan
+/// with no label image.
+///
+/// ```
+/// use ndarray::Array2;
+/// use neusoga_topo::{betti_numbers, Connectivity};
+/// // A figure eight: two holes.
+/// let mut m = Array2::from_elem((3, 5), true);
+/// m[[1, 1]] = false;
+/// m[[1, 3]] = false;
+/// let b = betti_numbers(m.view(), Connectivity::Eight);
+/// assert_eq!((b.b0, b.b1), (1, 2));
+/// ```
+pub fn betti_numbers(mask: ArrayView2<bool>, conn: Connectivity) -> Betti {
+    let mut s = scan(mask, conn);
+    let n = s.parent.len();
+    let mut b = Betti::default();
+    let mut border = vec![false; n];
+    for l in 0..n {
+        let root = find(&mut s.parent, l as u32) as usize;
+        border[root] |= s.stats[l].border;
+    }
+    for l in 0..n {
+        if s.parent[l] as usize == l {
+            if s.stats[l].fg {
+                b.b0 += 1;
+            } else if !border[l] {
+                b.b1 += 1;
+            }
+        }
+    }
+    b
+}
+
+/// Euler number (components − holes) from local 2×2 configurations (Gray's bit-quads), an
+/// independent check of [`betti_numbers`]: `(n1 − n3 − 2·nD)/4` for 8-connected foreground,
+/// `(n1 − n3 + 2·nD)/4` for 4-connected, the image padded with background.
+pub fn euler_number(mask: ArrayView2<bool>, conn: Connectivity) -> i64 {
+    let (rows, cols) = mask.dim();
+    let get = |r: isize, c: isize| -> bool {
+        if r < 0 || c < 0 || r as usize >= rows || c as usize >= cols {
+            false
+        } else {
+            mask[[r as usize, c as usize]]
+        }
+    };
+    let (mut n1, mut n3, mut nd) = (0i64, 0i64, 0i64);
+    for r in -1..rows as isize {
+        for c in -1..cols as isize {
+            let a = get(r, c);
+            let b = get(r, c + 1);
+            let d = get(r + 1, c);
+            let e = get(r + 1, c + 1);
+            let k = a as u8 + b as u8 + d as u8 + e as u8;
+            match k {
+                1 => n1 += 1,
+                3 => n3 += 1,
+                2 if a == e => nd += 1,
+                _ => {}
+            }
+        }
+    }
+    match conn {
+        Connectivity::Eight => (n1 - n3 - 2 * nd) / 4,
+        Connectivity::Four => (n1 - n3 + 2 * nd) / 4,
+    }
+}
