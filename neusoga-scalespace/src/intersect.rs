@@ -174,14 +174,12 @@ pub(crate) fn conflicts(polys: &[Poly<'_>]) -> Vec<((usize, usize), (usize, usiz
                         || (polys[pu].closed
                             && ns > 2
                             && ((su == 0 && sv == ns - 1) || (sv == 0 && su == ns - 1)));
-                    if adjacent && ns > 2 {
-                        // they share exactly one vertex; conflict only if folding back
-                        if conflict(a, b, c, d) && shared_fold(a, b, c, d) {
+                    let adjacent = adjacent || (polys[pu].closed && ns == 2);
+                    if adjacent {
+                        // they share a vertex; conflict only if folding back onto each other
+                        if shared_fold(a, b, c, d) {
                             out.push(((pu, su), (pv, sv)));
                         }
-                        continue;
-                    }
-                    if adjacent {
                         continue;
                     }
                 }

@@ -371,12 +371,25 @@ pub fn abstract_partition(
             let f = fuse_open_fixed(&s, &opts.fusion)?;
             samples_of[i] = s.len();
             curve_of[i] = Some(curves.len());
+            // a loop through a single junction must keep its orientation and some area
+            let looped = arc.points.first() == arc.points.last();
+            let area = if looped {
+                crate::signed_area(&arc.points)
+            } else {
+                0.0
+            };
             curves.push(Curve {
                 candidates: vec![f.hybrid, f.fine, arc.points.clone()],
                 reference: vec![1, 1, 2],
                 closed: false,
-                sign: 0,
-                min_area: 0.0,
+                sign: if !looped || area == 0.0 {
+                    0
+                } else if area > 0.0 {
+                    1
+                } else {
+                    -1
+                },
+                min_area: (0.25 * area.abs()).min(opts.min_ring_area.max(1e-9)),
                 level: 0,
                 keep: Vec::new(),
             });

@@ -26,7 +26,8 @@ pub(crate) struct Curve {
     /// Reference curve for the deviation of each candidate (index-aligned with it).
     pub reference: Vec<usize>,
     pub closed: bool,
-    /// Required sign of the shoelace area (closed curves), 0 = no requirement.
+    /// Required sign of the shoelace area (closed curves and open loops through one point), 0 =
+    /// no requirement.
     pub sign: i8,
     pub min_area: f64,
     pub level: usize,
@@ -41,7 +42,7 @@ impl Curve {
         self.level + 1 >= self.candidates.len()
     }
     fn area_ok(&self, pts: &[Point2<f64>]) -> bool {
-        if !self.closed || self.sign == 0 {
+        if self.sign == 0 {
             return true;
         }
         let a = crate::signed_area(pts);

@@ -141,7 +141,28 @@ pub(crate) fn simplify_open_mask(arc: &[Point2<f64>], tolerance: f64) -> Vec<boo
     let mut keep = vec![false; n];
     keep[0] = true;
     keep[n - 1] = true;
-    dp(arc, 0, n - 1, tolerance * tolerance, &mut keep);
+    let tol2 = tolerance * tolerance;
+    if n > 2 && arc[0] == arc[n - 1] {
+        // a loop through one point: split at the farthest point, and keep at least a triangle
+        if let Some((f, _)) = farthest(arc, 0, n - 1) {
+            keep[f] = true;
+            dp(arc, 0, f, tol2, &mut keep);
+            dp(arc, f, n - 1, tol2, &mut keep);
+            if keep.iter().filter(|&&k| k).count() < 4 {
+                let c1 = farthest(arc, 0, f);
+                let c2 = farthest(arc, f, n - 1);
+                let pick = match (c1, c2) {
+                    (Some(x), Some(y)) => Some(if y.1 > x.1 { y } else { x }),
+                    (x, y) => x.or(y),
+                };
+                if let Some((i, _)) = pick {
+                    keep[i] = true;
+                }
+            }
+        }
+        return keep;
+    }
+    dp(arc, 0, n - 1, tol2, &mut keep);
     keep
 }
 

@@ -116,8 +116,8 @@ fn adversarial() -> Vec<Array2<bool>> {
     }));
     // comb
     v.push(Array2::from_shape_fn((60, 90), |(r, c)| {
-        (r >= 45 && r < 55 && (5..85).contains(&c))
-            || (r >= 5 && r < 55 && (5..85).contains(&c) && c % 4 < 2)
+        ((45..55).contains(&r) && (5..85).contains(&c))
+            || ((5..55).contains(&r) && (5..85).contains(&c) && c % 4 < 2)
     }));
     // spiral
     v.push(Array2::from_shape_fn((81, 81), |(r, c)| {
