@@ -13,10 +13,14 @@ use crate::{Part, PerceptError, Scene, Segmentation, Segmenter};
 pub struct PartOptions {
     /// Two adjacent parts are merged when the pass between them — the highest EDT value along
     /// their shared border, i.e. the half-width of the passage joining them — is at least
-    /// `neck_fraction` × the smaller of the two parts' core radii (their peak EDT). Below that
-    /// the passage is a neck and the parts stay apart. Must lie in [0, 1]: 0 merges every
-    /// touching pair (one part per component), 1 merges only parts with no dip between their
-    /// cores. Default `0.7`.
+    /// `neck_fraction` × the larger of the two parts' core radii (their peak EDT). Below that
+    /// the passage is a neck (a constriction relative to the bigger part) and the parts stay
+    /// apart. Must lie in [0, 1]: 0 merges every touching pair (one part per component), 1
+    /// merges only parts whose passage is as wide as the larger core. Default `0.7`.
+    ///
+    /// (The larger radius is used, not the smaller: a limb attached to a body — a chair's leg on
+    /// its seat — passes into the body at its own full width, so against its own radius it never
+    /// shows a neck.)
     pub neck_fraction: f64,
     /// Merge parts without a neck between them (see `neck_fraction`). Default `true`; `false`
     /// keeps the raw watershed basins, one per distinct seed.
@@ -37,14 +41,16 @@ impl Default for PartOptions {
 /// * Each positive prompt seeds a basin at the pixel containing its centre. When that pixel is
 ///   outside the mask, the seed moves to the inside pixel of largest EDT within the prompt's
 ///   radius (at least 1.5 px) of the centre; a prompt with no inside pixel there answers no part.
-///   Prompts that land on the same pixel share a basin.
+///   The seed then climbs the EDT (steepest strict ascent, 8-neighbours) to a local maximum, so
+///   that a prompt placed on the slope of a core seeds that core. Prompts that land on the same
+///   pixel share a basin.
 /// * Basins grow by priority flooding (largest EDT first, 8-connected, ties in insertion
 ///   order), so borders fall on the valleys of the EDT, i.e. on the necks of the shape.
 /// * A connected component of the mask that no prompt reaches becomes one part answering no
 ///   prompt, so the parts always form a partition of the mask ([`Segmentation::partition`] is
 ///   `true`).
 /// * Adjacent parts are merged, most-alike pair first, while the pass between them is at least
-///   [`PartOptions::neck_fraction`] of the smaller core radius: a disc stays one part whatever
+///   [`PartOptions::neck_fraction`] of the larger core radius: a disc stays one part whatever
 ///   the number of prompts in it, two discs joined by a thin bridge give two parts, a chair
 ///   silhouette splits into seat, back and legs.
 ///
@@ -156,7 +162,7 @@ fn seed_pixel(
     let (rows, cols) = mask.dim();
     if let Some((r, c)) = p.pixel(rows, cols) {
         if mask[[r, c]] {
-            return Some((r, c));
+            return Some(climb(mask, dist, r, c));
         }
     }
     let [x, y] = p.center;
@@ -177,7 +183,31 @@ fn seed_pixel(
             }
         }
     }
-    best.map(|(_, r, c)| (r, c))
+    best.map(|(_, r, c)| climb(mask, dist, r, c))
+}
+
+/// Steepest strict ascent of the EDT from (r, c), staying inside the mask.
+fn climb(
+    mask: ArrayView2<'_, bool>,
+    dist: ArrayView2<'_, f32>,
+    mut r: usize,
+    mut c: usize,
+) -> (usize, usize) {
+    let (rows, cols) = mask.dim();
+    loop {
+        let mut best = (dist[[r, c]], r, c);
+        for (dr, dc) in N8 {
+            if let Some((nr, nc)) = neighbour(r, c, dr, dc, rows, cols) {
+                if mask[[nr, nc]] && dist[[nr, nc]] > best.0 {
+                    best = (dist[[nr, nc]], nr, nc);
+                }
+            }
+        }
+        if (best.1, best.2) == (r, c) {
+            return (r, c);
+        }
+        (r, c) = (best.1, best.2);
+    }
 }
 
 pub(crate) fn watershed(
@@ -289,7 +319,7 @@ fn build_parts(
         }
     }
     let ratio = |p: f64, a: f64, b: f64| {
-        let m = a.min(b);
+        let m = a.max(b);
         if m <= 0.0 {
             1.0
         } else {

@@ -274,6 +274,26 @@ impl<S: Segmenter + ?Sized> Segmenter for &mut S {
     }
 }
 
+/// A segmenter that could not be built (e.g. `SamSegmenter::from_files` without the model
+/// files): `segment` returns the construction error, so that a [`Fallback`] engages.
+///
+/// `Fallback::new(SamSegmenter::from_files(enc, dec, opts), PartSegmenter::default())` thus
+/// uses SAM where it is installed and the part decomposition elsewhere.
+impl<S: Segmenter> Segmenter for Result<S, PerceptError> {
+    fn segment(&mut self, scene: &Scene<'_>) -> Result<Segmentation, PerceptError> {
+        match self {
+            Ok(s) => s.segment(scene),
+            Err(e) => Err(e.clone()),
+        }
+    }
+    fn name(&self) -> &str {
+        match self {
+            Ok(s) => s.name(),
+            Err(_) => "unavailable",
+        }
+    }
+}
+
 /// Composition of segmenters.
 pub trait SegmenterExt: Segmenter + Sized {
     /// A segmenter that uses `fallback` when `self` errors or returns no part.
