@@ -269,9 +269,19 @@ impl Bspline1 {
 /// let lt = Kernel::from_li_tian(2, 0.015).unwrap();
 /// assert_eq!((lt.degree(), lt.h()), (1, 0.03));
 /// ```
-#[derive(Debug, Clone)]
+#[derive(Clone)]
 pub struct Kernel {
     pub(crate) b: Arc<Bspline1>,
+}
+
+impl std::fmt::Debug for Kernel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Kernel")
+            .field("degree", &self.b.degree)
+            .field("h", &self.b.h)
+            .field("radius", &self.b.radius)
+            .finish()
+    }
 }
 
 impl PartialEq for Kernel {

@@ -66,6 +66,9 @@
 //! # Ok::<(), neusoga_areaspline::SplineError>(())
 //! ```
 
+// `!(a < b)` is deliberate throughout: it is also true when a value is NaN.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod compose;
 mod error;
 mod field;
