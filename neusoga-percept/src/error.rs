@@ -90,7 +90,7 @@ pub enum PerceptError {
     Runtime {
         /// Path that was tried (empty when none was configured).
         path: PathBuf,
-        /// The minimum ONNX Runtime version this build needs, e.g. `1.23.x`.
+        /// The minimum ONNX Runtime version this build needs, e.g. `1.31.x`.
         needed: String,
         /// What went wrong.
         message: String,

@@ -173,8 +173,9 @@ pub struct Part {
     /// Indices into [`Scene::positive`] of the prompts this part answers (may be empty for a part
     /// that no prompt reached, see [`PartSegmenter`](crate::PartSegmenter)).
     pub prompts: Vec<usize>,
-    /// Backend-specific confidence in [0, 1] (SAM: predicted IoU; part decomposition: how
-    /// clearly the part is separated from its neighbours; identity: 1).
+    /// Backend-specific confidence, about [0, 1] (SAM: the decoder's predicted IoU, which can
+    /// slightly exceed 1; part decomposition: how clearly the part is separated from its
+    /// neighbours, in [0, 1]; identity: 1).
     pub score: f32,
     /// Name of the backend that produced the part.
     pub backend: String,
