@@ -52,7 +52,6 @@ ort_lib="$cache/libonnxruntime.so.$ORT_VERSION"
 if [[ -f "$ort_lib" && -f "$ort_stamp" && "$(cat "$ort_stamp")" == "$ORT_VERSION $(sha_of "$ort_lib")" ]]; then
     log "ONNX Runtime $ORT_VERSION already installed: $ort_lib"
 else
-    command -v unzip >/dev/null 2>&1 || die "unzip is required (apt-get install unzip)"
     py="$(pick_python)" || die "python3 with pip is required to download the onnxruntime wheel"
     log "downloading the onnxruntime==$ORT_VERSION wheel from PyPI"
     "$py" -m pip download --quiet --disable-pip-version-check --no-deps \
@@ -61,8 +60,18 @@ else
     whl="$(ls "$work"/wheel/onnxruntime-"$ORT_VERSION"-*.whl 2>/dev/null | head -n1 || true)"
     [[ -n "$whl" ]] || die "no onnxruntime-$ORT_VERSION wheel was downloaded"
     log "wheel: $(basename "$whl")"
-    unzip -q -o "$whl" 'onnxruntime/capi/libonnxruntime.so*' -d "$work/unz" >&2 \
-        || die "the wheel has no onnxruntime/capi/libonnxruntime.so*"
+    if command -v unzip >/dev/null 2>&1; then
+        unzip -q -o "$whl" 'onnxruntime/capi/libonnxruntime.so*' -d "$work/unz" >&2 \
+            || die "the wheel has no onnxruntime/capi/libonnxruntime.so*"
+    else
+        "$py" - "$whl" "$work/unz" >&2 <<'PY' || die "the wheel has no onnxruntime/capi/libonnxruntime.so*"
+import sys, zipfile
+names = [n for n in zipfile.ZipFile(sys.argv[1]).namelist() if n.startswith("onnxruntime/capi/libonnxruntime.so")]
+if not names:
+    sys.exit(1)
+zipfile.ZipFile(sys.argv[1]).extractall(sys.argv[2], names)
+PY
+    fi
     # The wheel ships the library as libonnxruntime.so.<version> (possibly with a plain .so beside it).
     src="$(ls "$work"/unz/onnxruntime/capi/libonnxruntime.so.* 2>/dev/null | grep -v '\.so\..*\.so' | sort | tail -n1 || true)"
     [[ -n "$src" ]] || src="$(ls "$work"/unz/onnxruntime/capi/libonnxruntime.so* | head -n1)"
