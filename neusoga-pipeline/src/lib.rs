@@ -1,5 +1,26 @@
-//! NeuSOGA pipeline: observations (layer O), the O→T→G→S composition and the `neusoga` CLI.
+//! NeuSOGA pipeline: observations (layer O), the O→T→P→G→S composition and the `neusoga` CLI.
 //!
-//! (Being built: the observation layer lives in [`observe`].)
+//! * [`observe`]: inputs (mask images, point clouds, meshes, COCO annotations) to
+//!   [`observe::Observation`]s;
+//! * [`pipeline`]: [`Pipeline`], [`PipelineOptions`], [`Abstraction`] — every stage's output,
+//!   metrics and timings;
+//! * [`artifacts`], [`canvas`], [`render`]: the files of DESIGN §5 (atomic writes, `.npy`,
+//!   `stages.png`, `model.svg`, JSON);
+//! * [`metrics`]: IoU, Hausdorff and mean boundary distance, compression;
+//! * [`demo`]: built-in observations for `neusoga demo`;
+//! * [`cli`] and [`commands`]: the `neusoga` command-line tool.
 
+pub mod artifacts;
+pub mod canvas;
+pub mod cli;
+pub mod commands;
+pub mod demo;
+pub mod metrics;
 pub mod observe;
+pub mod output;
+pub mod pipeline;
+pub mod render;
+
+pub use pipeline::{
+    Abstraction, CompositionMode, Overlap, Pipeline, PipelineError, PipelineOptions, Preset,
+};

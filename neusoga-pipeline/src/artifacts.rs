@@ -1,0 +1,343 @@
+//! Artifacts: atomic file writes, NumPy `.npy` files and JSON output.
+//!
+//! Every file the CLI writes goes through [`write_atomic`]: the bytes are written to a temporary
+//! file in the destination folder, flushed and synced, and then renamed over the destination. A
+//! run that fails or is interrupted therefore never leaves a partially written file behind: each
+//! destination either keeps its previous content (or does not exist) or holds the complete new
+//! content.
+//!
+//! The `.npy` writer produces format version 1.0 files (little-endian `<f4` / `<f8`, C order,
+//! two-dimensional), readable by `numpy.load`; [`read_npy_f32`] / [`read_npy_f64`] read them back
+//! (used by the tests and by anyone checking a run).
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use ndarray::Array2;
+
+/// Errors while writing or reading artifacts.
+#[derive(Debug, thiserror::Error)]
+pub enum ArtifactError {
+    /// An I/O operation on `path` failed.
+    #[error("cannot write {path}: {source}")]
+    Io {
+        /// The file or folder involved.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A `.npy` file could not be parsed.
+    #[error("invalid .npy data: {0}")]
+    Npy(String),
+    /// A value could not be serialised to JSON.
+    #[error("cannot serialise {what} to JSON: {source}")]
+    Json {
+        /// What was being serialised.
+        what: String,
+        /// The underlying error.
+        #[source]
+        source: serde_json::Error,
+    },
+    /// A PNG image could not be encoded.
+    #[error("cannot encode PNG {path}: {message}")]
+    Image {
+        /// The destination path.
+        path: PathBuf,
+        /// The encoder's message.
+        message: String,
+    },
+}
+
+fn io_err(path: &Path, source: std::io::Error) -> ArtifactError {
+    ArtifactError::Io {
+        path: path.to_path_buf(),
+        source,
+    }
+}
+
+/// Create `dir` and its parents if needed.
+pub fn create_dir_all(dir: &Path) -> Result<(), ArtifactError> {
+    fs::create_dir_all(dir).map_err(|e| io_err(dir, e))
+}
+
+/// Write `bytes` to `path` atomically: temporary file in the same folder, fsync, rename.
+///
+/// The parent folder must exist. On any error the temporary file is removed and `path` is left
+/// untouched.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ArtifactError> {
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let mut tmp = tempfile::Builder::new()
+        .prefix(".neusoga-")
+        .suffix(".tmp")
+        .tempfile_in(&dir)
+        .map_err(|e| io_err(&dir, e))?;
+    tmp.write_all(bytes).map_err(|e| io_err(path, e))?;
+    tmp.as_file().sync_all().map_err(|e| io_err(path, e))?;
+    tmp.persist(path).map_err(|e| io_err(path, e.error))?;
+    Ok(())
+}
+
+/// Serialise `value` as pretty JSON (trailing newline) and write it atomically.
+pub fn write_json<T: serde::Serialize + ?Sized>(path: &Path, value: &T) -> Result<(), ArtifactError> {
+    let bytes = to_json_bytes(value, &path.display().to_string())?;
+    write_atomic(path, &bytes)
+}
+
+/// Serialise `value` as pretty JSON with a trailing newline.
+pub fn to_json_bytes<T: serde::Serialize + ?Sized>(
+    value: &T,
+    what: &str,
+) -> Result<Vec<u8>, ArtifactError> {
+    let mut bytes = serde_json::to_vec_pretty(value).map_err(|source| ArtifactError::Json {
+        what: what.to_string(),
+        source,
+    })?;
+    bytes.push(b'\n');
+    Ok(bytes)
+}
+
+/// Element types that can be stored in a `.npy` file.
+pub trait NpyElement: Copy {
+    /// The NumPy `descr` string (`<f4`, `<f8`).
+    const DESCR: &'static str;
+    /// Size of one element in bytes.
+    const SIZE: usize;
+    /// Append the little-endian bytes of `self`.
+    fn write_le(self, out: &mut Vec<u8>);
+    /// Decode one element from exactly [`Self::SIZE`] little-endian bytes.
+    fn read_le(bytes: &[u8]) -> Self;
+}
+
+impl NpyElement for f32 {
+    const DESCR: &'static str = "<f4";
+    const SIZE: usize = 4;
+    fn write_le(self, out: &mut Vec<u8>) {
+        out.extend_from_slice(&self.to_le_bytes());
+    }
+    fn read_le(bytes: &[u8]) -> Self {
+        let mut b = [0u8; 4];
+        b.copy_from_slice(&bytes[..4]);
+        f32::from_le_bytes(b)
+    }
+}
+
+impl NpyElement for f64 {
+    const DESCR: &'static str = "<f8";
+    const SIZE: usize = 8;
+    fn write_le(self, out: &mut Vec<u8>) {
+        out.extend_from_slice(&self.to_le_bytes());
+    }
+    fn read_le(bytes: &[u8]) -> Self {
+        let mut b = [0u8; 8];
+        b.copy_from_slice(&bytes[..8]);
+        f64::from_le_bytes(b)
+    }
+}
+
+/// Encode a 2-D array as a NumPy version 1.0 `.npy` file (C order).
+///
+/// The header is the Python dict literal NumPy writes, padded with spaces and terminated by a
+/// newline so that the data starts at a multiple of 64 bytes.
+pub fn npy_bytes<T: NpyElement>(array: &Array2<T>) -> Vec<u8> {
+    let (rows, cols) = array.dim();
+    let dict = format!(
+        "{{'descr': '{}', 'fortran_order': False, 'shape': ({}, {}), }}",
+        T::DESCR,
+        rows,
+        cols
+    );
+    // magic (6) + version (2) + header length (2) + dict + padding + '\n'
+    let unpadded = 10 + dict.len() + 1;
+    let padding = (64 - unpadded % 64) % 64;
+    let header_len = dict.len() + padding + 1;
+    let mut out = Vec::with_capacity(10 + header_len + rows * cols * T::SIZE);
+    out.extend_from_slice(b"\x93NUMPY");
+    out.push(1);
+    out.push(0);
+    out.extend_from_slice(&(header_len as u16).to_le_bytes());
+    out.extend_from_slice(dict.as_bytes());
+    out.extend(std::iter::repeat_n(b' ', padding));
+    out.push(b'\n');
+    for v in array.iter() {
+        v.write_le(&mut out);
+    }
+    out
+}
+
+/// Write a 2-D array as a `.npy` file, atomically.
+pub fn write_npy<T: NpyElement>(path: &Path, array: &Array2<T>) -> Result<(), ArtifactError> {
+    write_atomic(path, &npy_bytes(array))
+}
+
+/// A parsed `.npy` header.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct NpyHeader {
+    /// The `descr` entry, e.g. `<f8`.
+    pub descr: String,
+    /// The `fortran_order` entry.
+    pub fortran_order: bool,
+    /// The `shape` entry.
+    pub shape: Vec<usize>,
+    /// Offset of the first data byte.
+    pub data_offset: usize,
+}
+
+/// Parse and validate the header of a version 1.0 `.npy` file.
+pub fn parse_npy_header(bytes: &[u8]) -> Result<NpyHeader, ArtifactError> {
+    let bad = |m: &str| ArtifactError::Npy(m.to_string());
+    if bytes.len() < 10 || &bytes[..6] != b"\x93NUMPY" {
+        return Err(bad("missing \\x93NUMPY magic"));
+    }
+    if bytes[6] != 1 || bytes[7] != 0 {
+        return Err(ArtifactError::Npy(format!(
+            "unsupported version {}.{}",
+            bytes[6], bytes[7]
+        )));
+    }
+    let header_len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+    let data_offset = 10 + header_len;
+    if bytes.len() < data_offset {
+        return Err(bad("header is truncated"));
+    }
+    if data_offset % 64 != 0 {
+        return Err(ArtifactError::Npy(format!(
+            "data offset {data_offset} is not a multiple of 64"
+        )));
+    }
+    let header = std::str::from_utf8(&bytes[10..data_offset]).map_err(|_| bad("header is not ASCII"))?;
+    if !header.ends_with('\n') {
+        return Err(bad("header does not end with a newline"));
+    }
+    let header = header.trim_end();
+    if !(header.starts_with('{') && header.ends_with('}')) {
+        return Err(bad("header is not a dict literal"));
+    }
+    let field = |key: &str| -> Result<&str, ArtifactError> {
+        let pat = format!("'{key}':");
+        let at = header
+            .find(&pat)
+            .ok_or_else(|| ArtifactError::Npy(format!("header has no '{key}'")))?;
+        Ok(header[at + pat.len()..].trim_start())
+    };
+    let descr_rest = field("descr")?;
+    let descr = descr_rest
+        .strip_prefix('\'')
+        .and_then(|s| s.split('\'').next())
+        .ok_or_else(|| bad("descr is not a string"))?
+        .to_string();
+    let fo = field("fortran_order")?;
+    let fortran_order = if fo.starts_with("False") {
+        false
+    } else if fo.starts_with("True") {
+        true
+    } else {
+        return Err(bad("fortran_order is not a bool"));
+    };
+    let shape_rest = field("shape")?;
+    let inner = shape_rest
+        .strip_prefix('(')
+        .and_then(|s| s.split(')').next())
+        .ok_or_else(|| bad("shape is not a tuple"))?;
+    let mut shape = Vec::new();
+    for part in inner.split(',') {
+        let t = part.trim();
+        if t.is_empty() {
+            continue;
+        }
+        shape.push(
+            t.parse::<usize>()
+                .map_err(|_| ArtifactError::Npy(format!("bad shape entry {t:?}")))?,
+        );
+    }
+    Ok(NpyHeader {
+        descr,
+        fortran_order,
+        shape,
+        data_offset,
+    })
+}
+
+fn read_npy<T: NpyElement>(bytes: &[u8]) -> Result<Array2<T>, ArtifactError> {
+    let h = parse_npy_header(bytes)?;
+    if h.descr != T::DESCR {
+        return Err(ArtifactError::Npy(format!(
+            "descr is {:?}, expected {:?}",
+            h.descr,
+            T::DESCR
+        )));
+    }
+    if h.fortran_order {
+        return Err(ArtifactError::Npy("Fortran order is not supported".into()));
+    }
+    if h.shape.len() != 2 {
+        return Err(ArtifactError::Npy(format!(
+            "expected a 2-D array, shape is {:?}",
+            h.shape
+        )));
+    }
+    let (rows, cols) = (h.shape[0], h.shape[1]);
+    let n = rows
+        .checked_mul(cols)
+        .ok_or_else(|| ArtifactError::Npy("shape overflows".into()))?;
+    let data = &bytes[h.data_offset..];
+    if data.len() != n * T::SIZE {
+        return Err(ArtifactError::Npy(format!(
+            "data has {} bytes, shape {:?} needs {}",
+            data.len(),
+            h.shape,
+            n * T::SIZE
+        )));
+    }
+    let values: Vec<T> = data.chunks_exact(T::SIZE).map(T::read_le).collect();
+    Array2::from_shape_vec((rows, cols), values).map_err(|e| ArtifactError::Npy(e.to_string()))
+}
+
+/// Read a 2-D `<f4` `.npy` file from bytes.
+pub fn read_npy_f32(bytes: &[u8]) -> Result<Array2<f32>, ArtifactError> {
+    read_npy(bytes)
+}
+
+/// Read a 2-D `<f8` `.npy` file from bytes.
+pub fn read_npy_f64(bytes: &[u8]) -> Result<Array2<f64>, ArtifactError> {
+    read_npy(bytes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn npy_roundtrip_and_alignment() {
+        let a = Array2::from_shape_fn((3, 5), |(r, c)| (r * 10 + c) as f64 * 0.5);
+        let bytes = npy_bytes(&a);
+        let h = parse_npy_header(&bytes).unwrap();
+        assert_eq!(h.data_offset % 64, 0);
+        assert_eq!(h.shape, vec![3, 5]);
+        assert_eq!(h.descr, "<f8");
+        assert_eq!(read_npy_f64(&bytes).unwrap(), a);
+        let b = a.mapv(|v| v as f32);
+        assert_eq!(read_npy_f32(&npy_bytes(&b)).unwrap(), b);
+        assert!(read_npy_f32(&bytes).is_err());
+        assert!(read_npy_f64(&bytes[..bytes.len() - 1]).is_err());
+    }
+
+    #[test]
+    fn atomic_write_replaces_and_leaves_no_temp() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("x.json");
+        write_atomic(&p, b"one").unwrap();
+        write_atomic(&p, b"two").unwrap();
+        assert_eq!(fs::read(&p).unwrap(), b"two");
+        let names: Vec<_> = fs::read_dir(dir.path()).unwrap().collect();
+        assert_eq!(names.len(), 1);
+        // A missing folder is an error, and nothing is created.
+        let q = dir.path().join("missing").join("y.json");
+        assert!(write_atomic(&q, b"x").is_err());
+        assert!(!q.exists());
+    }
+}

@@ -1,0 +1,209 @@
+//! Command-line interface of the `neusoga` tool (argument definitions; the commands live in
+//! [`crate::commands`]).
+//!
+//! Exit codes: 0 success, 1 runtime failure (a stage failed, a file could not be written),
+//! 2 bad input (bad arguments, unreadable or invalid input files). Errors are printed as one
+//! line on stderr, `error: ...`.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// NeuSOGA: turn masks, images, point clouds, meshes and COCO annotations into Implicit Area
+/// Spline models F(x, y) = 0, with every stage of O → T → P → G → S visible.
+#[derive(Debug, Parser)]
+#[command(name = "neusoga", version, about, long_about = None, propagate_version = true)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run the pipeline on one input and write model.json, model.svg, stages.png, edt.npy,
+    /// field.npy, topology.json and report.json (one subfolder per view when there are several).
+    Run(RunArgs),
+    /// Evaluate a saved model.json on a grid of any size and write field.npy or field.png.
+    Eval(EvalArgs),
+    /// Run many inputs (and views) in parallel; writes one folder per observation,
+    /// reports.jsonl and a summary table.
+    Batch(BatchArgs),
+    /// Run the pipeline on built-in observations (a chair-like mesh, a lamp-like solid of
+    /// revolution, a bicycle-like mask); no input files needed.
+    Demo(DemoArgs),
+}
+
+/// Segmentation backends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum SegmenterKind {
+    /// The whole mask as one part (the paper's near-identity case).
+    Identity,
+    /// Training-free part decomposition (seeded watershed on the EDT): a true partition.
+    Parts,
+    /// Segment Anything through ONNX Runtime (needs the `sam` feature and model files).
+    Sam,
+}
+
+/// Parameter presets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum PresetKind {
+    /// Error-bounded: τ, Douglas–Peucker tolerance and kernel radius follow from --max-error.
+    Default,
+    /// The paper's parameters (σc = 6, σf = 1.5, τ = 2, σw = 3, DP 0.8 px) with σ's scaled by
+    /// the observation's size / 512.
+    Paper,
+}
+
+/// How overlapping parts (SAM) are combined.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CompositionKind {
+    /// Li's smooth union (C^n smooth maximum).
+    SmoothUnion,
+    /// The R-function union.
+    RUnion,
+}
+
+/// Options of the observation layer.
+#[derive(Debug, Clone, Args)]
+pub struct ObserveArgs {
+    /// Views of 3-D inputs: xy, xz, yz, all (the three principal views), a direction such as
+    /// 1,1,1, or several separated by ';' (e.g. "xy;1,1,1").
+    #[arg(long, value_name = "VIEW", default_value = "xy")]
+    pub view: String,
+    /// Canvas side in pixels for 3-D inputs.
+    #[arg(long, value_name = "N", default_value_t = 512)]
+    pub resolution: usize,
+    /// Mask images: a pixel is object when its luma (or alpha) is above this value (0-255).
+    #[arg(long, value_name = "T", default_value_t = 127)]
+    pub threshold: u8,
+    /// Mask images: swap object and background.
+    #[arg(long)]
+    pub invert: bool,
+    /// An RGB image of the observation (for SAM); for COCO also a folder of images.
+    #[arg(long, value_name = "FILE")]
+    pub image: Option<PathBuf>,
+    /// Input format instead of guessing from the extension
+    /// (mask, txt, xyz, ply, off, obj, coco).
+    #[arg(long, value_name = "FORMAT")]
+    pub format: Option<String>,
+    /// COCO: select one annotation by its id.
+    #[arg(long, value_name = "ID")]
+    pub ann_id: Option<u64>,
+    /// COCO: select the annotations of one image (union of instances).
+    #[arg(long, value_name = "ID")]
+    pub image_id: Option<u64>,
+    /// COCO: restrict to one category by name (with --image-id), or take every instance of it.
+    #[arg(long, value_name = "NAME")]
+    pub category: Option<String>,
+    /// COCO with --category alone: at most this many instances.
+    #[arg(long, value_name = "N")]
+    pub limit: Option<usize>,
+}
+
+/// Options of the pipeline itself.
+#[derive(Debug, Clone, Args)]
+pub struct PipelineArgs {
+    /// Segmentation backend.
+    #[arg(long, value_enum, default_value_t = SegmenterKind::Identity)]
+    pub segmenter: SegmenterKind,
+    /// SAM image encoder (ONNX); default from $NEUSOGA_SAM_ENCODER.
+    #[arg(long, value_name = "FILE")]
+    pub sam_encoder: Option<PathBuf>,
+    /// SAM prompt decoder (ONNX); default from $NEUSOGA_SAM_DECODER.
+    #[arg(long, value_name = "FILE")]
+    pub sam_decoder: Option<PathBuf>,
+    /// Parameter preset.
+    #[arg(long, value_enum, default_value_t = PresetKind::Default)]
+    pub preset: PresetKind,
+    /// Maximum boundary error E in px (default preset).
+    #[arg(long, value_name = "E", default_value_t = 1.0)]
+    pub max_error: f64,
+    /// B-spline degree of the kernel (0 = box; C^d smooth field).
+    #[arg(long, value_name = "D", default_value_t = 3)]
+    pub degree: usize,
+    /// Kernel support radius R in px (default: chosen from the feature size and the error bound).
+    #[arg(long, value_name = "R")]
+    pub radius: Option<f64>,
+    /// Do not reduce R when the model's Betti numbers differ from the observation's.
+    #[arg(long)]
+    pub no_betti_check: bool,
+    /// How overlapping parts are combined.
+    #[arg(long, value_enum, default_value_t = CompositionKind::SmoothUnion)]
+    pub composition: CompositionKind,
+    /// Also write model_world.json: the model in the observation's world units (through its frame).
+    #[arg(long)]
+    pub world: bool,
+}
+
+/// `neusoga run`.
+#[derive(Debug, Clone, Args)]
+pub struct RunArgs {
+    /// Input file: mask image, .txt/.xyz/.ply point cloud, .off/.obj/.ply mesh, COCO .json.
+    #[arg(value_name = "INPUT")]
+    pub input: PathBuf,
+    /// Output folder (created if needed).
+    #[arg(long, short, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Observation options.
+    #[command(flatten)]
+    pub observe: ObserveArgs,
+    /// Pipeline options.
+    #[command(flatten)]
+    pub pipeline: PipelineArgs,
+}
+
+/// `neusoga eval`.
+#[derive(Debug, Clone, Args)]
+pub struct EvalArgs {
+    /// A model.json written by `neusoga run`.
+    #[arg(value_name = "MODEL")]
+    pub model: PathBuf,
+    /// Output grid size WxH in pixels (default: the model's image size times --scale).
+    #[arg(long, value_name = "WxH")]
+    pub size: Option<String>,
+    /// Scale from the model's pixel coordinates to the output grid.
+    #[arg(long, value_name = "S", default_value_t = 1.0)]
+    pub scale: f64,
+    /// Output file: .npy (f64 G at pixel centres) or .png (G as grey levels).
+    #[arg(long, short, value_name = "FILE")]
+    pub out: PathBuf,
+}
+
+/// `neusoga batch`.
+#[derive(Debug, Clone, Args)]
+pub struct BatchArgs {
+    /// Input files.
+    #[arg(value_name = "INPUTS", required = true)]
+    pub inputs: Vec<PathBuf>,
+    /// Output folder: one subfolder per observation, reports.jsonl, summary.txt.
+    #[arg(long, short, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Parallel jobs (default: the number of cores).
+    #[arg(long, short, value_name = "N")]
+    pub jobs: Option<usize>,
+    /// Write only report.json per observation (no figures, no rasters).
+    #[arg(long)]
+    pub reports_only: bool,
+    /// Observation options.
+    #[command(flatten)]
+    pub observe: ObserveArgs,
+    /// Pipeline options.
+    #[command(flatten)]
+    pub pipeline: PipelineArgs,
+}
+
+/// `neusoga demo`.
+#[derive(Debug, Clone, Args)]
+pub struct DemoArgs {
+    /// Output folder (one subfolder per demo observation).
+    #[arg(long, short, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Canvas side in pixels.
+    #[arg(long, value_name = "N", default_value_t = 512)]
+    pub resolution: usize,
+    /// Pipeline options.
+    #[command(flatten)]
+    pub pipeline: PipelineArgs,
+}

@@ -1,0 +1,492 @@
+//! The `neusoga` subcommands (`run`, `eval`, `batch`, `demo`).
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use neusoga_areaspline::Grid;
+use rayon::prelude::*;
+
+use crate::artifacts::{self, ArtifactError};
+use crate::cli::{
+    BatchArgs, Cli, Command, CompositionKind, DemoArgs, EvalArgs, ObserveArgs, PipelineArgs, PresetKind, RunArgs,
+    SegmenterKind,
+};
+use crate::demo;
+use crate::observe::{self, CocoSelection, Format, Instances, ObserveOptions, Observation, View};
+use crate::output::{OutputOptions, Report, RunFiles};
+use neusoga_areaspline::Model;
+use crate::pipeline::{Overlap, Pipeline, PipelineError, PipelineOptions, Preset};
+
+/// A command failure, classified for the exit code.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// Bad input (exit code 2): bad arguments, unreadable or invalid input files.
+    #[error("{0}")]
+    BadInput(String),
+    /// Runtime failure (exit code 1): a stage failed, a file could not be written.
+    #[error("{0}")]
+    Runtime(String),
+}
+
+impl CliError {
+    /// The process exit code.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            CliError::BadInput(_) => 2,
+            CliError::Runtime(_) => 1,
+        }
+    }
+}
+
+impl From<ArtifactError> for CliError {
+    fn from(e: ArtifactError) -> Self {
+        CliError::Runtime(e.to_string())
+    }
+}
+
+fn one_line(s: impl std::fmt::Display) -> String {
+    s.to_string().split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
+/// Run a parsed command line.
+pub fn execute(cli: Cli) -> Result<(), CliError> {
+    match cli.command {
+        Command::Run(a) => run(&a),
+        Command::Eval(a) => eval(&a),
+        Command::Batch(a) => batch(&a),
+        Command::Demo(a) => demo_cmd(&a),
+    }
+}
+
+/// Observation options from the command line.
+pub fn observe_options(a: &ObserveArgs) -> Result<ObserveOptions, CliError> {
+    if a.resolution < 8 || a.resolution > 16384 {
+        return Err(CliError::BadInput(format!(
+            "invalid --resolution {}: expected 8 to 16384",
+            a.resolution
+        )));
+    }
+    let views = View::parse(&a.view).map_err(|e| CliError::BadInput(one_line(e)))?;
+    let format = match a.format.as_deref() {
+        None => None,
+        Some(f) => Some(match f.to_ascii_lowercase().as_str() {
+            "mask" | "image" => Format::MaskImage,
+            "txt" | "modelnet" => Format::ModelNetTxt,
+            "xyz" => Format::Xyz,
+            "ply" => Format::Ply,
+            "off" => Format::Off,
+            "obj" => Format::Obj,
+            "coco" | "json" => Format::Coco,
+            other => {
+                return Err(CliError::BadInput(format!(
+                    "invalid --format {other:?}: expected mask, txt, xyz, ply, off, obj or coco"
+                )))
+            }
+        }),
+    };
+    let coco = match (a.ann_id, a.image_id, &a.category) {
+        (Some(id), None, None) => CocoSelection::Annotation(id),
+        (None, Some(image_id), cat) => CocoSelection::Image {
+            image_id,
+            category: cat.clone(),
+            instances: Instances::All,
+        },
+        (None, None, Some(name)) => CocoSelection::Category {
+            name: name.clone(),
+            limit: a.limit,
+        },
+        (None, None, None) => CocoSelection::None,
+        _ => {
+            return Err(CliError::BadInput(
+                "--ann-id cannot be combined with --image-id or --category".into(),
+            ))
+        }
+    };
+    Ok(ObserveOptions {
+        resolution: a.resolution,
+        views,
+        threshold: a.threshold,
+        invert: a.invert,
+        image: a.image.clone(),
+        format,
+        coco,
+        ..ObserveOptions::default()
+    })
+}
+
+/// Pipeline options from the command line.
+pub fn pipeline_options(a: &PipelineArgs) -> Result<PipelineOptions, CliError> {
+    let o = PipelineOptions {
+        preset: match a.preset {
+            PresetKind::Default => Preset::ErrorBounded,
+            PresetKind::Paper => Preset::Paper,
+        },
+        max_error: a.max_error,
+        degree: a.degree,
+        radius: a.radius,
+        betti_check: !a.no_betti_check,
+        overlap: match a.composition {
+            CompositionKind::SmoothUnion => Overlap::SmoothUnion,
+            CompositionKind::RUnion => Overlap::RUnion,
+        },
+        ..PipelineOptions::default()
+    };
+    o.validate().map_err(|e| CliError::BadInput(one_line(e)))?;
+    Ok(o)
+}
+
+/// A pipeline for the command line's segmenter choice.
+pub fn build_pipeline(a: &PipelineArgs) -> Result<Pipeline, CliError> {
+    let opts = pipeline_options(a)?;
+    let p = Pipeline::new(opts);
+    Ok(match a.segmenter {
+        SegmenterKind::Identity => p,
+        SegmenterKind::Parts => p.with_segmenter(Box::new(neusoga_percept::PartSegmenter::default())),
+        SegmenterKind::Sam => p.with_segmenter(sam_segmenter(a)?),
+    })
+}
+
+#[cfg(feature = "sam")]
+fn sam_segmenter(a: &PipelineArgs) -> Result<Box<dyn neusoga_percept::Segmenter>, CliError> {
+    use neusoga_percept::{SamOptions, SamSegmenter};
+    let env = |v: &str| std::env::var_os(v).map(PathBuf::from);
+    let enc = a.sam_encoder.clone().or_else(|| env("NEUSOGA_SAM_ENCODER"));
+    let dec = a.sam_decoder.clone().or_else(|| env("NEUSOGA_SAM_DECODER"));
+    let (Some(enc), Some(dec)) = (enc, dec) else {
+        return Err(CliError::BadInput(
+            "--segmenter sam needs --sam-encoder FILE and --sam-decoder FILE (or $NEUSOGA_SAM_ENCODER and $NEUSOGA_SAM_DECODER)".into(),
+        ));
+    };
+    let s = SamSegmenter::from_files(&enc, &dec, SamOptions::default()).map_err(|e| CliError::BadInput(one_line(e)))?;
+    Ok(Box::new(s))
+}
+
+#[cfg(not(feature = "sam"))]
+fn sam_segmenter(_a: &PipelineArgs) -> Result<Box<dyn neusoga_percept::Segmenter>, CliError> {
+    Err(CliError::BadInput(
+        "--segmenter sam is not available: this neusoga was built without the `sam` feature (rebuild with --features sam)".into(),
+    ))
+}
+
+/// Load observations, classifying errors as bad input.
+pub fn load(input: &Path, opts: &ObserveOptions) -> Result<Vec<Observation>, CliError> {
+    let obs = observe::load(input, opts).map_err(|e| CliError::BadInput(one_line(e)))?;
+    if obs.is_empty() {
+        return Err(CliError::BadInput(format!("{}: no observation selected", input.display())));
+    }
+    Ok(obs)
+}
+
+fn sanitize(s: &str) -> String {
+    s.chars()
+        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.' { c } else { '_' })
+        .collect()
+}
+
+/// Run the pipeline on each observation and render the files (nothing is written).
+fn process(
+    pipeline: &mut Pipeline,
+    observations: &[Observation],
+    out: OutputOptions,
+) -> Result<Vec<(Observation, RunFiles)>, CliError> {
+    let mut done = Vec::new();
+    for o in observations {
+        let a = pipeline.run(o).map_err(|e| {
+            let msg = format!("{} ({}): {}", o.source, o.view, one_line(&e));
+            match e {
+                PipelineError::EmptyObservation { .. } | PipelineError::InvalidOption { .. } => CliError::BadInput(msg),
+                _ => CliError::Runtime(msg),
+            }
+        })?;
+        let files = RunFiles::build(o, &a, out)?;
+        done.push((o.clone(), files));
+    }
+    Ok(done)
+}
+
+fn folder_names(observations: &[Observation]) -> Vec<String> {
+    let mut names: Vec<String> = observations.iter().map(|o| sanitize(&o.view)).collect();
+    // Disambiguate repeated names (COCO categories give several observations of one "view").
+    let mut seen = std::collections::HashMap::new();
+    for n in names.iter_mut() {
+        let k = seen.entry(n.clone()).or_insert(0usize);
+        if *k > 0 {
+            *n = format!("{n}-{k}");
+        }
+        *k += 1;
+    }
+    names
+}
+
+fn summary_line(r: &Report) -> String {
+    format!(
+        "{:<40} {:>8} iou {:.4}  hausdorff {:>6}  mean {:>6}  betti {}/{} -> {}/{}  parts {}  points {}  {:.1} ms",
+        truncate(&r.input, 40),
+        r.view,
+        r.iou,
+        r.hausdorff.map(|h| format!("{h:.2}")).unwrap_or_else(|| "-".into()),
+        r.mean_distance.map(|h| format!("{h:.2}")).unwrap_or_else(|| "-".into()),
+        r.betti_observation.b0,
+        r.betti_observation.b1,
+        r.betti_model.b0,
+        r.betti_model.b1,
+        r.parts,
+        r.control_points,
+        r.timings_ms.total
+    )
+}
+
+fn truncate(s: &str, n: usize) -> String {
+    let c: Vec<char> = s.chars().collect();
+    if c.len() <= n {
+        s.to_string()
+    } else {
+        let tail: String = c[c.len() - (n - 1)..].iter().collect();
+        format!("…{tail}")
+    }
+}
+
+/// `neusoga run`.
+pub fn run(a: &RunArgs) -> Result<(), CliError> {
+    let oopts = observe_options(&a.observe)?;
+    let mut pipeline = build_pipeline(&a.pipeline)?;
+    let observations = load(&a.input, &oopts)?;
+    let out = OutputOptions {
+        world: a.pipeline.world,
+        reports_only: false,
+    };
+    // Everything is computed before anything is written.
+    let done = process(&mut pipeline, &observations, out)?;
+    let names = folder_names(&observations);
+    for ((_, files), name) in done.iter().zip(&names) {
+        let dir = if done.len() == 1 { a.out.clone() } else { a.out.join(name) };
+        files.write(&dir)?;
+        if let Some(r) = &files.report {
+            println!("{}", summary_line(r));
+        }
+    }
+    Ok(())
+}
+
+/// Parse `WxH`.
+pub fn parse_size(s: &str) -> Result<(usize, usize), CliError> {
+    let bad = || CliError::BadInput(format!("invalid --size {s:?}: expected WxH such as 512x512"));
+    let (w, h) = s.to_ascii_lowercase().split_once('x').map(|(a, b)| (a.trim().to_string(), b.trim().to_string())).ok_or_else(bad)?;
+    let w: usize = w.parse().map_err(|_| bad())?;
+    let h: usize = h.parse().map_err(|_| bad())?;
+    if w == 0 || h == 0 || w > 16384 || h > 16384 {
+        return Err(CliError::BadInput(format!(
+            "invalid --size {s:?}: each side must be 1 to 16384"
+        )));
+    }
+    Ok((w, h))
+}
+
+/// `neusoga eval`.
+pub fn eval(a: &EvalArgs) -> Result<(), CliError> {
+    let text = std::fs::read_to_string(&a.model)
+        .map_err(|e| CliError::BadInput(format!("cannot read {}: {}", a.model.display(), one_line(e))))?;
+    let model = Model::from_json(&text).map_err(|e| CliError::BadInput(format!("{}: {}", a.model.display(), one_line(e))))?;
+    if !(a.scale.is_finite() && a.scale > 0.0) {
+        return Err(CliError::BadInput(format!("invalid --scale {}: expected a finite value > 0", a.scale)));
+    }
+    let (w, h) = match &a.size {
+        Some(s) => parse_size(s)?,
+        None => match model.image {
+            Some(im) => (
+                ((im.width as f64 * a.scale).round() as usize).max(1),
+                ((im.height as f64 * a.scale).round() as usize).max(1),
+            ),
+            None => return Err(CliError::BadInput("the model has no image size; give --size WxH".into())),
+        },
+    };
+    let s = a.scale;
+    // Output pixel (r, c) centre ↦ model coordinates ((c + 0.5)/S, (r + 0.5)/S).
+    let grid = Grid::new(0.5 / s, 0.5 / s, 1.0 / s, 1.0 / s, w, h);
+    let field = model
+        .sample(&grid)
+        .map_err(|e| CliError::BadInput(format!("{}: {}", a.model.display(), one_line(e))))?;
+    let ext = a.out.extension().map(|e| e.to_string_lossy().to_ascii_lowercase()).unwrap_or_default();
+    match ext.as_str() {
+        "npy" => artifacts::write_npy(&a.out, &field)?,
+        "png" => {
+            let img = image::GrayImage::from_fn(w as u32, h as u32, |x, y| {
+                let g = field[[y as usize, x as usize]].clamp(0.0, 1.0);
+                image::Luma([(g * 255.0).round() as u8])
+            });
+            let mut buf = std::io::Cursor::new(Vec::new());
+            img.write_to(&mut buf, image::ImageFormat::Png)
+                .map_err(|e| CliError::Runtime(format!("cannot encode {}: {}", a.out.display(), one_line(e))))?;
+            artifacts::write_atomic(&a.out, &buf.into_inner())?;
+        }
+        _ => {
+            return Err(CliError::BadInput(format!(
+                "invalid --out {}: expected a .npy or .png file name",
+                a.out.display()
+            )))
+        }
+    }
+    Ok(())
+}
+
+/// One unit of batch work.
+struct Job {
+    input: PathBuf,
+    view: Option<View>,
+}
+
+/// `neusoga batch`.
+pub fn batch(a: &BatchArgs) -> Result<(), CliError> {
+    let oopts = observe_options(&a.observe)?;
+    // Validate the pipeline options once (and the segmenter availability).
+    build_pipeline(&a.pipeline)?;
+    let jobs_n = a.jobs.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
+    if jobs_n == 0 {
+        return Err(CliError::BadInput("invalid --jobs 0: expected at least 1".into()));
+    }
+    artifacts::create_dir_all(&a.out)?;
+    // One job per (3-D input, view); other inputs are one job each.
+    let mut jobs = Vec::new();
+    for input in &a.inputs {
+        let fmt = oopts.format.or_else(|| Format::from_path(input).ok());
+        let is_3d = matches!(fmt, Some(Format::ModelNetTxt | Format::Xyz | Format::Ply | Format::Off | Format::Obj));
+        if is_3d {
+            for v in &oopts.views {
+                jobs.push(Job {
+                    input: input.clone(),
+                    view: Some(*v),
+                });
+            }
+        } else {
+            jobs.push(Job {
+                input: input.clone(),
+                view: None,
+            });
+        }
+    }
+    let bar = indicatif::ProgressBar::new(jobs.len() as u64);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} [{elapsed_precise}, eta {eta}] {msg}")
+            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+    );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs_n)
+        .build()
+        .map_err(|e| CliError::Runtime(format!("cannot start {jobs_n} threads: {e}")))?;
+    let reports: Mutex<Vec<(usize, Result<Vec<Report>, String>)>> = Mutex::new(Vec::new());
+    let out_opts = OutputOptions {
+        world: a.pipeline.world,
+        reports_only: a.reports_only,
+    };
+    pool.install(|| {
+        jobs.par_iter().enumerate().for_each(|(i, job)| {
+            let res = (|| -> Result<Vec<Report>, CliError> {
+                let mut o = oopts.clone();
+                if let Some(v) = job.view {
+                    o.views = vec![v];
+                }
+                let observations = load(&job.input, &o)?;
+                let mut pipeline = build_pipeline(&a.pipeline)?;
+                let done = process(&mut pipeline, &observations, out_opts)?;
+                let stem = sanitize(&job.input.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default());
+                let names = folder_names(&observations);
+                let mut reps = Vec::new();
+                for ((_, files), name) in done.iter().zip(&names) {
+                    files.write(&a.out.join(format!("{stem}-{name}")))?;
+                    reps.extend(files.report.clone());
+                }
+                Ok(reps)
+            })();
+            let label = format!(
+                "{}{}",
+                job.input.display(),
+                job.view.map(|v| format!(" [{v}]")).unwrap_or_default()
+            );
+            let entry = res.map_err(|e| format!("{label}: {e}"));
+            if let Err(e) = &entry {
+                bar.println(format!("error: {e}"));
+            }
+            if let Ok(mut g) = reports.lock() {
+                g.push((i, entry));
+            }
+            bar.inc(1);
+        });
+    });
+    bar.finish_and_clear();
+    let mut results = reports.into_inner().unwrap_or_default();
+    results.sort_by_key(|(i, _)| *i);
+    let mut jsonl = Vec::new();
+    let mut summary = String::new();
+    let mut failures = Vec::new();
+    let mut ok = Vec::new();
+    for (_, r) in &results {
+        match r {
+            Ok(reps) => {
+                for rep in reps {
+                    let line = serde_json::to_string(rep).map_err(|e| CliError::Runtime(e.to_string()))?;
+                    jsonl.extend_from_slice(line.as_bytes());
+                    jsonl.push(b'\n');
+                    summary.push_str(&summary_line(rep));
+                    summary.push('\n');
+                    ok.push(rep.clone());
+                }
+            }
+            Err(e) => failures.push(e.clone()),
+        }
+    }
+    if !ok.is_empty() {
+        let n = ok.len() as f64;
+        let mut ious: Vec<f64> = ok.iter().map(|r| r.iou).collect();
+        ious.sort_by(f64::total_cmp);
+        let kept = ok.iter().filter(|r| r.betti_preserved).count();
+        let pts: usize = ok.iter().map(|r| r.control_points).sum();
+        let ms: f64 = ok.iter().map(|r| r.timings_ms.total).sum();
+        summary.push_str(&format!(
+            "{} observations: median IoU {:.4}, min IoU {:.4}, Betti kept {}/{}, mean control points {:.1}, mean {:.1} ms\n",
+            ok.len(),
+            ious[ious.len() / 2],
+            ious[0],
+            kept,
+            ok.len(),
+            pts as f64 / n,
+            ms / n
+        ));
+    }
+    for f in &failures {
+        summary.push_str(&format!("FAILED {f}\n"));
+    }
+    summary.push_str(&format!("{} failure(s)\n", failures.len()));
+    artifacts::write_atomic(&a.out.join("reports.jsonl"), &jsonl)?;
+    artifacts::write_atomic(&a.out.join("summary.txt"), summary.as_bytes())?;
+    let mut stdout = std::io::stdout().lock();
+    let _ = stdout.write_all(summary.as_bytes());
+    if !failures.is_empty() && ok.is_empty() {
+        return Err(CliError::Runtime(format!("all {} job(s) failed", failures.len())));
+    }
+    Ok(())
+}
+
+/// `neusoga demo`.
+pub fn demo_cmd(a: &DemoArgs) -> Result<(), CliError> {
+    if a.resolution < 32 || a.resolution > 4096 {
+        return Err(CliError::BadInput(format!(
+            "invalid --resolution {}: expected 32 to 4096",
+            a.resolution
+        )));
+    }
+    let mut pipeline = build_pipeline(&a.pipeline)?;
+    let observations = demo::demo_observations(a.resolution).map_err(|e| CliError::Runtime(one_line(e)))?;
+    let out = OutputOptions {
+        world: a.pipeline.world,
+        reports_only: false,
+    };
+    let done = process(&mut pipeline, &observations, out)?;
+    for (o, files) in &done {
+        files.write(&a.out.join(sanitize(&o.source)))?;
+        if let Some(r) = &files.report {
+            println!("{}", summary_line(r));
+        }
+    }
+    Ok(())
+}

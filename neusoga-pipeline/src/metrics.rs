@@ -1,0 +1,379 @@
+//! Fidelity metrics between an observation mask and a model.
+//!
+//! * [`iou`]: intersection over union of two masks of the same shape (two empty masks: 1).
+//! * [`boundary_segments`]: the observation's pixel boundary as unit "crack" segments between a
+//!   foreground pixel and a background pixel (or the outside of the image), in pixel coordinates
+//!   (DESIGN §3: pixel `(r, c)` is `[c, c+1] × [r, r+1]`).
+//! * [`curve_distance`]: symmetric Hausdorff and mean distance between that pixel boundary and a
+//!   set of polylines (the curve F = 0). Both sets are sampled every [`SAMPLE_STEP`] px of arc
+//!   length and each sample's exact distance to the other set's segments is taken, so the
+//!   Hausdorff value is exact up to `SAMPLE_STEP / 2`.
+//!
+//! Note that a staircase pixel boundary and a smooth curve through it are about 0.5 px apart at
+//! diagonal steps even for a perfect model ("the pixel staircase").
+
+use nalgebra::Point2;
+use ndarray::{Array2, ArrayView2};
+
+/// Arc-length sampling step of [`curve_distance`], in px.
+pub const SAMPLE_STEP: f64 = 0.25;
+
+/// Intersection over union of two masks; 1 when both are empty, 0 when shapes differ.
+pub fn iou(a: ArrayView2<bool>, b: ArrayView2<bool>) -> f64 {
+    if a.dim() != b.dim() {
+        return 0.0;
+    }
+    let mut inter = 0usize;
+    let mut union = 0usize;
+    for (&x, &y) in a.iter().zip(b.iter()) {
+        inter += (x && y) as usize;
+        union += (x || y) as usize;
+    }
+    if union == 0 {
+        1.0
+    } else {
+        inter as f64 / union as f64
+    }
+}
+
+/// `{field ≥ level}` as a mask.
+pub fn threshold(field: &Array2<f64>, level: f64) -> Array2<bool> {
+    field.mapv(|g| g >= level)
+}
+
+/// Number of foreground pixels that touch the background (or the image border) through one of
+/// their four sides: the usual "boundary pixel" count used for compression ratios.
+pub fn boundary_pixel_count(mask: ArrayView2<bool>) -> usize {
+    let (rows, cols) = mask.dim();
+    let at = |r: isize, c: isize| -> bool {
+        r >= 0 && c >= 0 && (r as usize) < rows && (c as usize) < cols && mask[[r as usize, c as usize]]
+    };
+    let mut n = 0;
+    for r in 0..rows as isize {
+        for c in 0..cols as isize {
+            if at(r, c) && !(at(r - 1, c) && at(r + 1, c) && at(r, c - 1) && at(r, c + 1)) {
+                n += 1;
+            }
+        }
+    }
+    n
+}
+
+/// A line segment.
+pub type Segment = (Point2<f64>, Point2<f64>);
+
+/// The pixel boundary of `mask`: every unit edge between a foreground pixel and a background
+/// pixel or the outside of the image.
+pub fn boundary_segments(mask: ArrayView2<bool>) -> Vec<Segment> {
+    let (rows, cols) = mask.dim();
+    let at = |r: isize, c: isize| -> bool {
+        r >= 0 && c >= 0 && (r as usize) < rows && (c as usize) < cols && mask[[r as usize, c as usize]]
+    };
+    let mut segs = Vec::new();
+    for r in 0..rows as isize {
+        for c in 0..cols as isize {
+            if !at(r, c) {
+                continue;
+            }
+            let (x, y) = (c as f64, r as f64);
+            if !at(r - 1, c) {
+                segs.push((Point2::new(x, y), Point2::new(x + 1.0, y)));
+            }
+            if !at(r + 1, c) {
+                segs.push((Point2::new(x, y + 1.0), Point2::new(x + 1.0, y + 1.0)));
+            }
+            if !at(r, c - 1) {
+                segs.push((Point2::new(x, y), Point2::new(x, y + 1.0)));
+            }
+            if !at(r, c + 1) {
+                segs.push((Point2::new(x + 1.0, y), Point2::new(x + 1.0, y + 1.0)));
+            }
+        }
+    }
+    segs
+}
+
+/// Segments of closed rings (each ring joined back to its first point).
+pub fn ring_segments(rings: &[Vec<Point2<f64>>]) -> Vec<Segment> {
+    let mut segs = Vec::new();
+    for ring in rings {
+        let n = ring.len();
+        if n < 2 {
+            continue;
+        }
+        for i in 0..n {
+            segs.push((ring[i], ring[(i + 1) % n]));
+        }
+    }
+    segs
+}
+
+/// Distances between an observation's pixel boundary and a curve.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct CurveDistance {
+    /// Symmetric Hausdorff distance (px): the larger of the two directed maxima.
+    pub hausdorff: f64,
+    /// Symmetric mean distance (px): the average of the two directed arc-length means.
+    pub mean: f64,
+    /// Largest distance from a point of the observation boundary to the curve.
+    pub observation_to_curve: f64,
+    /// Largest distance from a point of the curve to the observation boundary.
+    pub curve_to_observation: f64,
+}
+
+fn seg_dist(p: Point2<f64>, s: &Segment) -> f64 {
+    let e = s.1 - s.0;
+    let ee = e.norm_squared();
+    let t = if ee > 0.0 {
+        ((p - s.0).dot(&e) / ee).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p - (s.0 + e * t)).norm()
+}
+
+fn samples(segs: &[Segment], step: f64) -> Vec<(Point2<f64>, f64)> {
+    // (point, arc-length weight)
+    let mut out = Vec::new();
+    for s in segs {
+        let len = (s.1 - s.0).norm();
+        if !len.is_finite() {
+            continue;
+        }
+        let n = ((len / step).ceil() as usize).max(1);
+        let w = len / n as f64;
+        for k in 0..n {
+            let t = (k as f64 + 0.5) / n as f64;
+            out.push((s.0 + (s.1 - s.0) * t, w));
+        }
+        // The vertices themselves (zero weight) so that corners are measured exactly.
+        out.push((s.0, 0.0));
+    }
+    out
+}
+
+/// A uniform bucket grid over segments for nearest-segment queries.
+struct SegmentIndex<'a> {
+    segs: &'a [Segment],
+    x0: f64,
+    y0: f64,
+    cell: f64,
+    nx: usize,
+    ny: usize,
+    cells: Vec<Vec<u32>>,
+}
+
+impl<'a> SegmentIndex<'a> {
+    fn new(segs: &'a [Segment], bounds: [f64; 4], cell: f64) -> Self {
+        let [x0, y0, x1, y1] = bounds;
+        let nx = (((x1 - x0) / cell).ceil() as usize).clamp(1, 4096);
+        let ny = (((y1 - y0) / cell).ceil() as usize).clamp(1, 4096);
+        let cell = ((x1 - x0) / nx as f64).max((y1 - y0) / ny as f64).max(cell);
+        let mut cells = vec![Vec::new(); nx * ny];
+        let mut idx = SegmentIndex {
+            segs,
+            x0,
+            y0,
+            cell,
+            nx,
+            ny,
+            cells: Vec::new(),
+        };
+        for (i, s) in segs.iter().enumerate() {
+            let (ca, ra) = idx.cell_of(Point2::new(s.0.x.min(s.1.x), s.0.y.min(s.1.y)));
+            let (cb, rb) = idx.cell_of(Point2::new(s.0.x.max(s.1.x), s.0.y.max(s.1.y)));
+            for r in ra..=rb {
+                for c in ca..=cb {
+                    cells[r * nx + c].push(i as u32);
+                }
+            }
+        }
+        idx.cells = cells;
+        idx
+    }
+
+    fn cell_of(&self, p: Point2<f64>) -> (usize, usize) {
+        let c = ((p.x - self.x0) / self.cell).floor();
+        let r = ((p.y - self.y0) / self.cell).floor();
+        let c = if c.is_finite() { c.clamp(0.0, (self.nx - 1) as f64) } else { 0.0 };
+        let r = if r.is_finite() { r.clamp(0.0, (self.ny - 1) as f64) } else { 0.0 };
+        (c as usize, r as usize)
+    }
+
+    fn nearest(&self, p: Point2<f64>) -> f64 {
+        let (pc, pr) = self.cell_of(p);
+        let mut best = f64::INFINITY;
+        let max_ring = self.nx.max(self.ny);
+        for k in 0..=max_ring {
+            let (k_i, pc_i, pr_i) = (k as isize, pc as isize, pr as isize);
+            for r in (pr_i - k_i)..=(pr_i + k_i) {
+                if r < 0 || r >= self.ny as isize {
+                    continue;
+                }
+                let on_edge_row = r == pr_i - k_i || r == pr_i + k_i;
+                let step = if on_edge_row { 1 } else { (2 * k_i).max(1) };
+                let mut c = pc_i - k_i;
+                while c <= pc_i + k_i {
+                    if c >= 0 && c < self.nx as isize {
+                        for &i in &self.cells[r as usize * self.nx + c as usize] {
+                            best = best.min(seg_dist(p, &self.segs[i as usize]));
+                        }
+                    }
+                    c += step;
+                }
+            }
+            // Every cell of ring k+1 is at least k cells away from p's cell.
+            if best <= k as f64 * self.cell {
+                break;
+            }
+        }
+        best
+    }
+}
+
+fn directed(from: &[Segment], to: &[Segment], bounds: [f64; 4]) -> (f64, f64) {
+    let pts = samples(from, SAMPLE_STEP);
+    let idx = SegmentIndex::new(to, bounds, 4.0);
+    let mut max = 0.0f64;
+    let mut sum = 0.0;
+    let mut wsum = 0.0;
+    for (p, w) in pts {
+        let d = idx.nearest(p);
+        max = max.max(d);
+        sum += d * w;
+        wsum += w;
+    }
+    (max, if wsum > 0.0 { sum / wsum } else { 0.0 })
+}
+
+fn bounds_of(a: &[Segment], b: &[Segment]) -> [f64; 4] {
+    let mut bb = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+    for s in a.iter().chain(b.iter()) {
+        for p in [s.0, s.1] {
+            if p.x.is_finite() && p.y.is_finite() {
+                bb[0] = bb[0].min(p.x);
+                bb[1] = bb[1].min(p.y);
+                bb[2] = bb[2].max(p.x);
+                bb[3] = bb[3].max(p.y);
+            }
+        }
+    }
+    if !bb[0].is_finite() {
+        return [0.0, 0.0, 1.0, 1.0];
+    }
+    bb
+}
+
+/// Symmetric distances between two segment sets (`observation` first). When both are empty all
+/// distances are 0; when exactly one is empty they are infinite.
+pub fn segment_distance(observation: &[Segment], curve: &[Segment]) -> CurveDistance {
+    match (observation.is_empty(), curve.is_empty()) {
+        (true, true) => {
+            return CurveDistance {
+                hausdorff: 0.0,
+                mean: 0.0,
+                observation_to_curve: 0.0,
+                curve_to_observation: 0.0,
+            }
+        }
+        (true, false) | (false, true) => {
+            return CurveDistance {
+                hausdorff: f64::INFINITY,
+                mean: f64::INFINITY,
+                observation_to_curve: f64::INFINITY,
+                curve_to_observation: f64::INFINITY,
+            }
+        }
+        _ => {}
+    }
+    let bounds = bounds_of(observation, curve);
+    let (f_max, f_mean) = directed(observation, curve, bounds);
+    let (b_max, b_mean) = directed(curve, observation, bounds);
+    CurveDistance {
+        hausdorff: f_max.max(b_max),
+        mean: 0.5 * (f_mean + b_mean),
+        observation_to_curve: f_max,
+        curve_to_observation: b_max,
+    }
+}
+
+/// Symmetric Hausdorff and mean distance between the pixel boundary of `mask` and the closed
+/// rings `curve` (e.g. the level set F = 0).
+pub fn curve_distance(mask: ArrayView2<bool>, curve: &[Vec<Point2<f64>>]) -> CurveDistance {
+    segment_distance(&boundary_segments(mask), &ring_segments(curve))
+}
+
+/// Compression ratio: `input` items (input points, or boundary pixels) per control point;
+/// 0 when there are no control points.
+pub fn compression(input: usize, control_points: usize) -> f64 {
+    if control_points == 0 {
+        0.0
+    } else {
+        input as f64 / control_points as f64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ndarray::Array2;
+
+    fn square(n: usize, a: usize, b: usize) -> Array2<bool> {
+        Array2::from_shape_fn((n, n), |(r, c)| r >= a && r < b && c >= a && c < b)
+    }
+
+    #[test]
+    fn iou_basics() {
+        let a = square(10, 2, 6);
+        let b = square(10, 2, 8);
+        assert!((iou(a.view(), b.view()) - 16.0 / 36.0).abs() < 1e-12);
+        assert_eq!(iou(a.view(), a.view()), 1.0);
+        let e = Array2::from_elem((3, 3), false);
+        assert_eq!(iou(e.view(), e.view()), 1.0);
+    }
+
+    #[test]
+    fn boundary_of_square_and_distance_to_its_outline() {
+        let m = square(12, 3, 7);
+        assert_eq!(boundary_segments(m.view()).len(), 16);
+        assert_eq!(boundary_pixel_count(m.view()), 12);
+        let exact = vec![vec![
+            Point2::new(3.0, 3.0),
+            Point2::new(7.0, 3.0),
+            Point2::new(7.0, 7.0),
+            Point2::new(3.0, 7.0),
+        ]];
+        let d = curve_distance(m.view(), &exact);
+        assert!(d.hausdorff < 1e-12, "{d:?}");
+        let shifted: Vec<Vec<Point2<f64>>> = vec![exact[0]
+            .iter()
+            .map(|p| Point2::new(p.x + 0.5, p.y))
+            .collect()];
+        let d = curve_distance(m.view(), &shifted);
+        assert!((d.hausdorff - 0.5).abs() < 1e-12, "{d:?}");
+    }
+
+    #[test]
+    fn brute_force_agrees_with_index() {
+        // A ring far from a small mask: the index must search outward.
+        let m = square(40, 1, 3);
+        let ring = vec![vec![
+            Point2::new(30.0, 30.0),
+            Point2::new(35.0, 30.0),
+            Point2::new(35.0, 39.0),
+        ]];
+        let obs = boundary_segments(m.view());
+        let cur = ring_segments(&ring);
+        let d = segment_distance(&obs, &cur);
+        let mut brute = 0.0f64;
+        for (p, _) in samples(&obs, SAMPLE_STEP) {
+            let best = cur.iter().map(|s| seg_dist(p, s)).fold(f64::INFINITY, f64::min);
+            brute = brute.max(best);
+        }
+        for (p, _) in samples(&cur, SAMPLE_STEP) {
+            let best = obs.iter().map(|s| seg_dist(p, s)).fold(f64::INFINITY, f64::min);
+            brute = brute.max(best);
+        }
+        assert!((d.hausdorff - brute).abs() < 1e-12, "{} vs {}", d.hausdorff, brute);
+    }
+}

@@ -1,0 +1,216 @@
+//! The files of a run (DESIGN §5): `model.json`, `model.svg`, `stages.png`, `edt.npy`,
+//! `field.npy`, `topology.json`, `report.json` (and `model_world.json` on request).
+//!
+//! [`RunFiles::build`] renders every file into memory first; [`RunFiles::write`] then writes each
+//! one atomically. A run that fails before writing leaves nothing; an interrupted write leaves
+//! only complete files.
+
+use std::path::Path;
+
+use nalgebra::Point2;
+use neusoga_areaspline::{Kernel, Model, ModelPart};
+use serde::{Deserialize, Serialize};
+
+use crate::artifacts::{self, ArtifactError};
+use crate::observe::{Frame, Observation};
+use crate::pipeline::{self, Abstraction, KernelChoice, Parameters, Timings};
+use crate::render;
+
+/// The model of an abstraction re-expressed in world units through `frame`: every ring point
+/// mapped by the frame (rings reversed when the frame flips orientation, so outer rings keep a
+/// positive area, DESIGN §3), the kernel's h scaled by `√|det|` (exact for similarity frames,
+/// which is what the observation layer produces). The result has no image size and no frame:
+/// its coordinates are already the world's.
+pub fn world_model(model: &Model, frame: &Frame) -> Result<Model, neusoga_areaspline::SplineError> {
+    let scale = frame.determinant().abs().sqrt();
+    let flip = frame.flips_orientation();
+    let kernel = Kernel::new(model.kernel.degree(), model.kernel.h() * scale)?;
+    let parts = model
+        .parts
+        .iter()
+        .map(|p| ModelPart {
+            id: p.id,
+            rings: p
+                .rings
+                .iter()
+                .map(|r| {
+                    let mut pts: Vec<Point2<f64>> = r.iter().map(|q| frame.apply(*q)).collect();
+                    if flip {
+                        pts.reverse();
+                    }
+                    pts
+                })
+                .collect(),
+        })
+        .collect();
+    let mut m = Model::new(kernel, parts);
+    m.composition = model.composition;
+    m.union_delta = model.union_delta;
+    m.level = model.level;
+    Ok(m)
+}
+
+/// `{b0, b1}`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct BettiPair {
+    /// Components.
+    pub b0: usize,
+    /// Holes.
+    pub b1: usize,
+}
+
+/// `report.json` (DESIGN §5).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Report {
+    /// The input (observation source).
+    pub input: String,
+    /// The view.
+    pub view: String,
+    /// Width, px.
+    pub width: usize,
+    /// Height, px.
+    pub height: usize,
+    /// Segmenter name.
+    pub segmenter: String,
+    /// `error_bounded` or `paper`.
+    pub mode: pipeline::Preset,
+    /// Parameters of stage G.
+    pub parameters: Parameters,
+    /// Composition of the parts.
+    pub composition: String,
+    /// Betti numbers of the observation.
+    pub betti_observation: BettiPair,
+    /// Betti numbers of `{G ≥ 1/2}`.
+    pub betti_model: BettiPair,
+    /// Betti numbers agree.
+    pub betti_preserved: bool,
+    /// IoU of the mask and `{G ≥ 1/2}`.
+    pub iou: f64,
+    /// Symmetric Hausdorff distance, px (observation boundary vs F = 0); `null` for an empty
+    /// curve.
+    pub hausdorff: Option<f64>,
+    /// Symmetric mean distance, px.
+    pub mean_distance: Option<f64>,
+    /// Directed maxima: observation → curve and curve → observation, px.
+    pub hausdorff_directed: Option<[f64; 2]>,
+    /// Parts.
+    pub parts: usize,
+    /// Rings.
+    pub rings: usize,
+    /// Control points.
+    pub control_points: usize,
+    /// Input points of the source (0 for masks).
+    pub input_points: usize,
+    /// Boundary pixels of the observation.
+    pub boundary_pixels: usize,
+    /// Input points (or boundary pixels) per control point.
+    pub compression: f64,
+    /// The kernel and why.
+    pub kernel: KernelChoice,
+    /// Features of the observation lost in the model, with reasons.
+    pub lost: Vec<String>,
+    /// Milliseconds per stage.
+    pub timings_ms: Timings,
+}
+
+impl Report {
+    /// The report of an abstraction (`None` when metrics were disabled).
+    pub fn new(obs: &Observation, a: &Abstraction) -> Option<Report> {
+        let m = a.metrics.as_ref()?;
+        let (rows, cols) = a.mask.dim();
+        let bp = |b: neusoga_topo::Betti| BettiPair { b0: b.b0, b1: b.b1 };
+        Some(Report {
+            input: obs.source.clone(),
+            view: obs.view.clone(),
+            width: cols,
+            height: rows,
+            segmenter: a.segmenter.clone(),
+            mode: a.parameters.preset,
+            parameters: a.parameters.clone(),
+            composition: a.model.composition.as_str().into(),
+            betti_observation: bp(m.betti_observation),
+            betti_model: bp(m.betti_model),
+            betti_preserved: m.betti_observation == m.betti_model,
+            iou: m.iou,
+            hausdorff: m.distance.map(|d| d.hausdorff),
+            mean_distance: m.distance.map(|d| d.mean),
+            hausdorff_directed: m.distance.map(|d| [d.observation_to_curve, d.curve_to_observation]),
+            parts: m.parts,
+            rings: m.rings,
+            control_points: m.control_points,
+            input_points: m.input_points,
+            boundary_pixels: m.boundary_pixels,
+            compression: m.compression,
+            kernel: a.kernel.clone(),
+            lost: m.lost.clone(),
+            timings_ms: a.timings,
+        })
+    }
+}
+
+/// What to write.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct OutputOptions {
+    /// Also write `model_world.json`, the model in world units.
+    pub world: bool,
+    /// Write only `report.json` (and `model.json`).
+    pub reports_only: bool,
+}
+
+/// The rendered files of one observation.
+#[derive(Debug, Clone)]
+pub struct RunFiles {
+    /// `(file name, bytes)`.
+    pub files: Vec<(String, Vec<u8>)>,
+    /// The report.
+    pub report: Option<Report>,
+}
+
+impl RunFiles {
+    /// Render every file of DESIGN §5 into memory.
+    pub fn build(obs: &Observation, a: &Abstraction, opts: OutputOptions) -> Result<RunFiles, ArtifactError> {
+        let mut files = Vec::new();
+        let mut json = a.model.to_json();
+        if !json.ends_with('\n') {
+            json.push('\n');
+        }
+        files.push(("model.json".to_string(), json.into_bytes()));
+        if opts.world {
+            let w = world_model(&a.model, &obs.frame).map_err(|e| ArtifactError::Npy(format!("world model: {e}")))?;
+            let mut json = w.to_json();
+            json.push('\n');
+            files.push(("model_world.json".to_string(), json.into_bytes()));
+        }
+        let report = Report::new(obs, a);
+        if let Some(r) = &report {
+            files.push(("report.json".to_string(), artifacts::to_json_bytes(r, "report.json")?));
+        }
+        if !opts.reports_only {
+            let control: Vec<Vec<Point2<f64>>> = a.part_rings.iter().flatten().cloned().collect();
+            let (rows, cols) = a.mask.dim();
+            let svg = neusoga_areaspline::to_svg(&control, &a.boundary, cols as f64, rows as f64);
+            files.push(("model.svg".to_string(), svg.into_bytes()));
+            let png = render::stages(a).to_png().map_err(|message| ArtifactError::Image {
+                path: "stages.png".into(),
+                message,
+            })?;
+            files.push(("stages.png".to_string(), png));
+            files.push(("edt.npy".to_string(), artifacts::npy_bytes(&a.edt)));
+            files.push(("field.npy".to_string(), artifacts::npy_bytes(&a.field)));
+            files.push((
+                "topology.json".to_string(),
+                artifacts::to_json_bytes(&a.topology, "topology.json")?,
+            ));
+        }
+        Ok(RunFiles { files, report })
+    }
+
+    /// Write every file into `dir` (created if needed), each atomically.
+    pub fn write(&self, dir: &Path) -> Result<(), ArtifactError> {
+        artifacts::create_dir_all(dir)?;
+        for (name, bytes) in &self.files {
+            artifacts::write_atomic(&dir.join(name), bytes)?;
+        }
+        Ok(())
+    }
+}

@@ -1,0 +1,757 @@
+//! The O → T → P → G → S composition.
+//!
+//! [`Pipeline::run`] takes an [`Observation`] and returns an [`Abstraction`] holding every
+//! stage's output: the mask, its EDT, the topology (cores, voids, Betti numbers), the
+//! segmentation, the traced and fused contours, the control polygons, the area splines of the
+//! parts, the sampled field, the boundary curve `F = 0`, the metrics and per-stage timings.
+//!
+//! # Parameters
+//!
+//! Two modes ([`Preset`]):
+//!
+//! * [`Preset::ErrorBounded`] (default): the user gives a maximum boundary error `E` in px
+//!   ([`PipelineOptions::max_error`], default 1.0). Then τ = `TAU_FACTOR`·E,
+//!   ε_DP = `DP_FACTOR`·E, and the kernel radius R is the largest radius whose corner
+//!   rounding (≈ `corner_cut(d)`·h at a right angle, R = (d+1)h/2) stays within
+//!   `CORNER_FACTOR`·E, bounded by the smallest structural core radius (so thin parts survive)
+//!   and at least [`PipelineOptions::min_radius`]. σ_c, σ_f, σ_w keep the paper's values scaled
+//!   by the observation's size / 512 (at least 1): τ alone decides where the fine curve is kept.
+//! * [`Preset::Paper`]: the paper's σ_c = 6, σ_f = 1.5, σ_w = 3 scaled by size / 512, τ = 2,
+//!   ε_DP = 0.8 px; the kernel radius by the same rule with E = 1 px.
+//!
+//! After synthesis the Betti numbers of `{G ≥ 1/2}` are compared with the observation's; while
+//! they differ and R is above the floor, R is multiplied by [`PipelineOptions::radius_step`] and
+//! the field recomputed. The report says which R was chosen and why.
+//!
+//! # Composition of parts
+//!
+//! One part (identity segmenter) → one area spline. A true partition (part decomposition) → the
+//! rings of every part come from [`neusoga_scalespace::abstract_partition`], which simplifies
+//! each shared boundary once, so `Σ part fields = whole field` exactly; the model's composition
+//! is `sum`. Overlapping parts (SAM) → the parts' fields are combined with Li's smooth union
+//! (default) or the R-union ([`Overlap`]).
+
+use std::time::Instant;
+
+use nalgebra::Point2;
+use ndarray::Array2;
+use neusoga_areaspline::{AreaSpline, Composition, Grid, ImageSize, Kernel, Model, ModelPart, LEVEL};
+use neusoga_percept::{IdentitySegmenter, Prompt, Scene, Segmentation, Segmenter};
+use neusoga_scalespace::{GeometryOptions, MaskGeometry, PartitionGeometry};
+use neusoga_topo::{betti_numbers, Betti, DefaultExtractor, Topology, TopologyExtractor};
+use serde::Serialize;
+
+use crate::metrics::{self, CurveDistance};
+use crate::observe::Observation;
+
+/// τ = `TAU_FACTOR` · E in the error-bounded mode.
+pub const TAU_FACTOR: f64 = 0.5;
+/// ε_DP = `DP_FACTOR` · E in the error-bounded mode.
+pub const DP_FACTOR: f64 = 0.5;
+/// The kernel's corner rounding may use `CORNER_FACTOR` · E.
+pub const CORNER_FACTOR: f64 = 0.5;
+
+/// How far a 90° convex corner of a control polygon is cut by the boundary `G = 1/2`, in units
+/// of the knot spacing h, for degree `d` (DESIGN §4: 0.33 h for d = 1 to 0.46 h for d = 3).
+pub fn corner_cut(degree: usize) -> f64 {
+    match degree {
+        0 => 0.25,
+        1 => 0.33,
+        2 => 0.40,
+        3 => 0.46,
+        _ => 0.5,
+    }
+}
+
+/// Parameter presets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Preset {
+    /// Parameters derived from a maximum boundary error (default).
+    ErrorBounded,
+    /// The paper's parameters, σ's scaled with the observation's size / 512.
+    Paper,
+}
+
+/// How overlapping parts are combined.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Overlap {
+    /// Li's smooth union (default).
+    SmoothUnion,
+    /// The R-function union.
+    RUnion,
+}
+
+/// How the model's parts are composed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum CompositionMode {
+    /// Sum of part fields (one part, or a true partition).
+    Sum,
+    /// Smooth union of overlapping parts.
+    SmoothUnion,
+    /// R-union of overlapping parts.
+    RUnion,
+}
+
+/// Options of [`Pipeline`]; see the module documentation for how they combine.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PipelineOptions {
+    /// Parameter mode. Default [`Preset::ErrorBounded`].
+    pub preset: Preset,
+    /// Maximum boundary error E in px (error-bounded mode). Default 1.0.
+    pub max_error: f64,
+    /// Kernel B-spline degree d. Default 3 (C³ field).
+    pub degree: usize,
+    /// Kernel radius R in px; `None` (default) chooses it (module documentation).
+    pub radius: Option<f64>,
+    /// Smallest R the Betti check may reduce to, px. Default 0.5.
+    pub min_radius: f64,
+    /// Factor applied to R at each Betti-check step. Default 0.75.
+    pub radius_step: f64,
+    /// Compare Betti numbers and reduce R until they agree. Default `true`.
+    pub betti_check: bool,
+    /// Composition of overlapping parts. Default [`Overlap::SmoothUnion`].
+    pub overlap: Overlap,
+    /// Geometry options to use instead of the preset's (advanced). Default `None`.
+    pub geometry: Option<GeometryOptions>,
+    /// Compute the boundary curve and the metrics. Default `true`.
+    pub metrics: bool,
+}
+
+impl Default for PipelineOptions {
+    fn default() -> Self {
+        PipelineOptions {
+            preset: Preset::ErrorBounded,
+            max_error: 1.0,
+            degree: 3,
+            radius: None,
+            min_radius: 0.5,
+            radius_step: 0.75,
+            betti_check: true,
+            overlap: Overlap::SmoothUnion,
+            geometry: None,
+            metrics: true,
+        }
+    }
+}
+
+impl PipelineOptions {
+    /// Checks the options; the error names the first bad field.
+    pub fn validate(&self) -> Result<(), PipelineError> {
+        let bad = |field: &str, value: f64, expect: &str| PipelineError::InvalidOption {
+            field: field.to_string(),
+            value: value.to_string(),
+            expected: expect.to_string(),
+        };
+        if !(self.max_error.is_finite() && self.max_error > 0.0) {
+            return Err(bad("max_error", self.max_error, "a finite value > 0"));
+        }
+        if self.degree > neusoga_areaspline::MAX_DEGREE {
+            return Err(bad(
+                "degree",
+                self.degree as f64,
+                &format!("at most {}", neusoga_areaspline::MAX_DEGREE),
+            ));
+        }
+        if let Some(r) = self.radius {
+            if !(r.is_finite() && r > 0.0) {
+                return Err(bad("radius", r, "a finite value > 0"));
+            }
+        }
+        if !(self.min_radius.is_finite() && self.min_radius > 0.0) {
+            return Err(bad("min_radius", self.min_radius, "a finite value > 0"));
+        }
+        if !(self.radius_step > 0.0 && self.radius_step < 1.0) {
+            return Err(bad("radius_step", self.radius_step, "a value in (0, 1)"));
+        }
+        Ok(())
+    }
+}
+
+/// Errors of [`Pipeline::run`].
+#[derive(Debug, thiserror::Error)]
+pub enum PipelineError {
+    /// An option is out of range.
+    #[error("invalid option {field} = {value}: expected {expected}")]
+    InvalidOption {
+        /// The option.
+        field: String,
+        /// Its value.
+        value: String,
+        /// What was expected.
+        expected: String,
+    },
+    /// The observation has no pixels or no object.
+    #[error("empty observation {source_name}: {rows}x{cols} mask with {pixels} object pixels")]
+    EmptyObservation {
+        /// The observation's source.
+        source_name: String,
+        /// Mask rows.
+        rows: usize,
+        /// Mask columns.
+        cols: usize,
+        /// Object pixels.
+        pixels: usize,
+    },
+    /// Stage T failed.
+    #[error("topology stage failed: {0}")]
+    Topology(#[from] neusoga_topo::TopoError),
+    /// Stage P failed.
+    #[error("segmentation stage failed: {0}")]
+    Segmentation(#[from] neusoga_percept::PerceptError),
+    /// Stage G failed.
+    #[error("geometry stage failed: {0}")]
+    Geometry(#[from] neusoga_scalespace::GeomError),
+    /// Stage S failed.
+    #[error("symbol stage failed: {0}")]
+    Symbol(#[from] neusoga_areaspline::SplineError),
+    /// Composition failed.
+    #[error("composition failed: {0}")]
+    Composition(String),
+}
+
+/// Time spent in each stage, ms.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct Timings {
+    /// EDT of the mask.
+    pub edt: f64,
+    /// Topology (components, holes, cores, voids).
+    pub topology: f64,
+    /// Segmentation.
+    pub segmentation: f64,
+    /// Geometry (tracing, fusion, simplification).
+    pub geometry: f64,
+    /// Symbol: area splines and the field raster, including Betti-check iterations.
+    pub symbol: f64,
+    /// Boundary curve F = 0.
+    pub level_set: f64,
+    /// Metrics.
+    pub metrics: f64,
+    /// Sum of the above.
+    pub total: f64,
+}
+
+/// The kernel that was chosen and why.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KernelChoice {
+    /// Degree d.
+    pub degree: usize,
+    /// Knot spacing h, px.
+    pub h: f64,
+    /// Support radius R = (d+1)h/2, px.
+    pub radius: f64,
+    /// σ = h·√((d+1)/12), px.
+    pub sigma: f64,
+    /// The radius the error budget allows (`None` when R was given).
+    pub radius_from_error: Option<f64>,
+    /// The radius the smallest feature allows (`None` when R was given).
+    pub radius_from_features: Option<f64>,
+    /// The first radius tried.
+    pub initial_radius: f64,
+    /// Radii tried by the Betti check, in order (the last one is the result).
+    pub tried: Vec<f64>,
+    /// Why this radius.
+    pub reason: String,
+}
+
+/// The geometry-stage parameters used.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Parameters {
+    /// The mode.
+    pub preset: Preset,
+    /// E, px (error-bounded mode; the nominal 1 px for the paper preset).
+    pub max_error: f64,
+    /// The size factor size/512 that the σ's were scaled by.
+    pub scale: f64,
+    /// The geometry options passed to stage G.
+    pub geometry: GeometryOptions,
+}
+
+/// The geometry of the parts (stage G output).
+#[derive(Debug, Clone)]
+pub enum PartsGeometry {
+    /// One abstraction per part (one part, or overlapping parts).
+    Separate(Vec<MaskGeometry>),
+    /// A true partition with shared arcs.
+    Partition(Box<PartitionGeometry>),
+}
+
+/// Metrics of the model against the observation.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Metrics {
+    /// IoU of the observation mask and `{G ≥ 1/2}` at pixel centres.
+    pub iou: f64,
+    /// Distances between the observation's pixel boundary and the curve F = 0 (`None` for an
+    /// empty curve).
+    pub distance: Option<CurveDistance>,
+    /// Betti numbers of the observation.
+    pub betti_observation: Betti,
+    /// Betti numbers of `{G ≥ 1/2}`.
+    pub betti_model: Betti,
+    /// Parts in the model.
+    pub parts: usize,
+    /// Control rings in the model (all parts).
+    pub rings: usize,
+    /// Control points in the model (all parts).
+    pub control_points: usize,
+    /// Boundary pixels of the observation.
+    pub boundary_pixels: usize,
+    /// Input points (points of a cloud, mesh vertices, ...; 0 when not applicable).
+    pub input_points: usize,
+    /// (input points, or boundary pixels when there are none) per control point.
+    pub compression: f64,
+    /// Holes of the observation missing from the model, and components, with the reason.
+    pub lost: Vec<String>,
+}
+
+/// Everything [`Pipeline::run`] produced.
+#[derive(Debug, Clone)]
+pub struct Abstraction {
+    /// The observation mask.
+    pub mask: Array2<bool>,
+    /// EDT of the mask (px).
+    pub edt: Array2<f32>,
+    /// Stage T.
+    pub topology: Topology,
+    /// Stage P.
+    pub segmentation: Segmentation,
+    /// Stage G.
+    pub geometry: PartsGeometry,
+    /// Control rings per part (pixel coordinates, oriented).
+    pub part_rings: Vec<Vec<Vec<Point2<f64>>>>,
+    /// Area spline per part.
+    pub splines: Vec<AreaSpline>,
+    /// The symbolic model in pixel coordinates (what `model.json` holds).
+    pub model: Model,
+    /// How the parts compose.
+    pub composition: CompositionMode,
+    /// Field G sampled at pixel centres, `[row, col]`.
+    pub field: Array2<f64>,
+    /// The boundary F = 0 (closed rings, pixel coordinates); empty without metrics.
+    pub boundary: Vec<Vec<Point2<f64>>>,
+    /// The kernel.
+    pub kernel: KernelChoice,
+    /// Stage-G parameters.
+    pub parameters: Parameters,
+    /// Metrics (`None` when disabled).
+    pub metrics: Option<Metrics>,
+    /// Per-stage timings.
+    pub timings: Timings,
+    /// The segmenter's name.
+    pub segmenter: String,
+}
+
+/// The pipeline: a segmenter, a topology extractor and options.
+pub struct Pipeline {
+    segmenter: Box<dyn Segmenter>,
+    extractor: Box<dyn TopologyExtractor>,
+    /// The options.
+    pub options: PipelineOptions,
+}
+
+impl std::fmt::Debug for Pipeline {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Pipeline")
+            .field("segmenter", &self.segmenter.name())
+            .field("options", &self.options)
+            .finish()
+    }
+}
+
+impl Default for Pipeline {
+    fn default() -> Self {
+        Pipeline::new(PipelineOptions::default())
+    }
+}
+
+fn ms(t: Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
+}
+
+/// σ scaling factor for an observation of `rows × cols` px: `max(rows, cols) / 512`, at least 1
+/// in the error-bounded mode (so small canvases keep the paper's σ's).
+fn size_scale(rows: usize, cols: usize) -> f64 {
+    rows.max(cols) as f64 / 512.0
+}
+
+impl Pipeline {
+    /// A pipeline with the identity segmenter and the default topology extractor.
+    pub fn new(options: PipelineOptions) -> Self {
+        Pipeline {
+            segmenter: Box::new(IdentitySegmenter),
+            extractor: Box::new(DefaultExtractor::default()),
+            options,
+        }
+    }
+
+    /// Replace the segmenter.
+    pub fn with_segmenter(mut self, segmenter: Box<dyn Segmenter>) -> Self {
+        self.segmenter = segmenter;
+        self
+    }
+
+    /// Replace the topology extractor.
+    pub fn with_extractor(mut self, extractor: Box<dyn TopologyExtractor>) -> Self {
+        self.extractor = extractor;
+        self
+    }
+
+    /// The segmenter's name.
+    pub fn segmenter_name(&self) -> &str {
+        self.segmenter.name()
+    }
+
+    /// The geometry parameters for an observation of `rows × cols` px.
+    pub fn parameters(&self, rows: usize, cols: usize) -> Parameters {
+        let o = &self.options;
+        let s = size_scale(rows, cols);
+        let mut g = GeometryOptions::default();
+        let (e, scale) = match o.preset {
+            Preset::Paper => {
+                g.fusion.sigma_coarse *= s;
+                g.fusion.sigma_fine *= s;
+                g.fusion.sigma_weight *= s;
+                (1.0, s)
+            }
+            Preset::ErrorBounded => {
+                let s = s.max(1.0);
+                g.fusion.sigma_coarse *= s;
+                g.fusion.sigma_fine *= s;
+                g.fusion.sigma_weight *= s;
+                g.fusion.tau = TAU_FACTOR * o.max_error;
+                g.dp_tolerance = DP_FACTOR * o.max_error;
+                (o.max_error, s)
+            }
+        };
+        if let Some(custom) = o.geometry {
+            g = custom;
+        }
+        Parameters {
+            preset: o.preset,
+            max_error: e,
+            scale,
+            geometry: g,
+        }
+    }
+
+    /// Run every stage on `obs`.
+    pub fn run(&mut self, obs: &Observation) -> Result<Abstraction, PipelineError> {
+        self.options.validate()?;
+        let mask = &obs.mask;
+        let (rows, cols) = mask.dim();
+        let pixels = mask.iter().filter(|&&b| b).count();
+        if rows == 0 || cols == 0 || pixels == 0 {
+            return Err(PipelineError::EmptyObservation {
+                source_name: obs.source.clone(),
+                rows,
+                cols,
+                pixels,
+            });
+        }
+        let mut timings = Timings::default();
+
+        // EDT.
+        let t = Instant::now();
+        let edt = neusoga_edt::distance_transform(mask.view());
+        timings.edt = ms(t);
+
+        // Topology.
+        let t = Instant::now();
+        let topology = self.extractor.extract(mask.view(), edt.view())?;
+        timings.topology = ms(t);
+
+        // Segmentation.
+        let t = Instant::now();
+        let positive: Vec<Prompt> = topology
+            .cores
+            .iter()
+            .map(|c| Prompt::new(c.center[0], c.center[1], c.radius))
+            .collect();
+        let negative: Vec<Prompt> = topology
+            .voids
+            .iter()
+            .map(|v| Prompt::new(v.center[0], v.center[1], v.radius))
+            .collect();
+        let mut scene = Scene::new(mask.view())
+            .with_prompts(&positive, &negative)
+            .with_distance(edt.view());
+        if let Some(img) = &obs.image {
+            scene = scene.with_image(img);
+        }
+        let mut segmentation = self.segmenter.segment(&scene)?;
+        if segmentation.parts.is_empty() {
+            // A segmenter that finds nothing: fall back to the whole mask.
+            segmentation = IdentitySegmenter.segment(&scene)?;
+        }
+        timings.segmentation = ms(t);
+
+        // Geometry.
+        let t = Instant::now();
+        let params = self.parameters(rows, cols);
+        let (geometry, part_rings, composition) = if segmentation.parts.len() == 1 {
+            let g = neusoga_scalespace::abstract_mask(segmentation.parts[0].mask.view(), &params.geometry)?;
+            let rings = vec![g.rings.clone()];
+            (PartsGeometry::Separate(vec![g]), rings, CompositionMode::Sum)
+        } else if segmentation.partition {
+            let labels = segmentation.labels(rows, cols);
+            let pg = neusoga_scalespace::abstract_partition(labels.view(), &params.geometry)?;
+            let rings = pg.parts.clone();
+            (PartsGeometry::Partition(Box::new(pg)), rings, CompositionMode::Sum)
+        } else {
+            let mut gs = Vec::new();
+            for p in &segmentation.parts {
+                gs.push(neusoga_scalespace::abstract_mask(p.mask.view(), &params.geometry)?);
+            }
+            let rings = gs.iter().map(|g| g.rings.clone()).collect();
+            let comp = match self.options.overlap {
+                Overlap::SmoothUnion => CompositionMode::SmoothUnion,
+                Overlap::RUnion => CompositionMode::RUnion,
+            };
+            (PartsGeometry::Separate(gs), rings, comp)
+        };
+        timings.geometry = ms(t);
+
+        // Symbol, with the Betti check.
+        let t = Instant::now();
+        let betti_obs = topology.betti;
+        let conn = topology.connectivity;
+        let min_core = topology
+            .cores
+            .iter()
+            .map(|c| c.radius)
+            .filter(|r| r.is_finite() && *r > 0.0)
+            .fold(f64::INFINITY, f64::min);
+        let d = self.options.degree;
+        let (initial, from_error, from_features) = match self.options.radius {
+            Some(r) => (r, None, None),
+            None => {
+                let h = CORNER_FACTOR * params.max_error / corner_cut(d);
+                let r_err = 0.5 * (d as f64 + 1.0) * h;
+                let r_feat = if min_core.is_finite() { min_core.max(self.options.min_radius) } else { r_err };
+                (r_err.min(r_feat).max(self.options.min_radius), Some(r_err), Some(r_feat))
+            }
+        };
+        let grid = Grid::pixel_centers(cols, rows);
+        let mut radius = initial;
+        let mut tried = Vec::new();
+        let (model, field, kernel) = loop {
+            tried.push(radius);
+            let kernel = Kernel::from_radius(d, radius)?;
+            let model = build_model(&part_rings, &kernel, composition, cols, rows, Some(&obs.frame));
+            let field = compose_raster(&model, &grid)?;
+            let ok = !self.options.betti_check || {
+                let model_mask = metrics::threshold(&field, LEVEL);
+                betti_numbers(model_mask.view(), conn) == betti_obs
+            };
+            let next = radius * self.options.radius_step;
+            if ok || radius <= self.options.min_radius * (1.0 + 1e-12) {
+                break (model, field, kernel);
+            }
+            radius = next.max(self.options.min_radius);
+        };
+        timings.symbol = ms(t);
+        let reason = match (self.options.radius, from_error, from_features) {
+            (Some(r), _, _) => format!("given: R = {r}"),
+            (None, Some(re), Some(rf)) => {
+                let mut s = if re <= rf {
+                    format!(
+                        "error budget: R = {re:.3} px keeps the corner rounding within {:.3} px ({}·E)",
+                        CORNER_FACTOR * params.max_error,
+                        CORNER_FACTOR
+                    )
+                } else {
+                    format!("feature size: R = {rf:.3} px, the smallest core radius (error budget allowed {re:.3})")
+                };
+                if tried.len() > 1 {
+                    s.push_str(&format!(
+                        "; reduced {} time(s) by the Betti check to R = {:.3}",
+                        tried.len() - 1,
+                        kernel.radius()
+                    ));
+                }
+                s
+            }
+            _ => String::new(),
+        };
+        let kernel_choice = KernelChoice {
+            degree: kernel.degree(),
+            h: kernel.h(),
+            radius: kernel.radius(),
+            sigma: kernel.sigma(),
+            radius_from_error: from_error,
+            radius_from_features: from_features,
+            initial_radius: initial,
+            tried,
+            reason,
+        };
+
+        // Boundary curve and metrics.
+        let mut boundary = Vec::new();
+        let mut metrics_out = None;
+        if self.options.metrics {
+            let t = Instant::now();
+            boundary = boundary_curve(&model, rows, cols)?;
+            timings.level_set = ms(t);
+            let t = Instant::now();
+            let model_mask = metrics::threshold(&field, LEVEL);
+            let betti_model = betti_numbers(model_mask.view(), conn);
+            let dist = metrics::curve_distance(mask.view(), &boundary);
+            let control_points: usize = part_rings.iter().flatten().map(Vec::len).sum();
+            let rings_n: usize = part_rings.iter().map(Vec::len).sum();
+            let boundary_pixels = metrics::boundary_pixel_count(mask.view());
+            let input = if obs.input_points > 0 { obs.input_points } else { boundary_pixels };
+            let lost = lost_features(&topology, &geometry, &model_mask, betti_model);
+            metrics_out = Some(Metrics {
+                iou: metrics::iou(mask.view(), model_mask.view()),
+                distance: dist.hausdorff.is_finite().then_some(dist),
+                betti_observation: betti_obs,
+                betti_model,
+                parts: part_rings.len(),
+                rings: rings_n,
+                control_points,
+                boundary_pixels,
+                input_points: obs.input_points,
+                compression: metrics::compression(input, control_points),
+                lost,
+            });
+            timings.metrics = ms(t);
+        }
+        timings.total = timings.edt
+            + timings.topology
+            + timings.segmentation
+            + timings.geometry
+            + timings.symbol
+            + timings.level_set
+            + timings.metrics;
+        Ok(Abstraction {
+            mask: mask.clone(),
+            edt,
+            topology,
+            segmenter: self.segmenter.name().to_string(),
+            segmentation,
+            geometry,
+            part_rings,
+            splines: model.splines()?,
+            model,
+            composition,
+            field,
+            boundary,
+            kernel: kernel_choice,
+            parameters: params,
+            metrics: metrics_out,
+            timings,
+        })
+    }
+}
+
+impl CompositionMode {
+    /// The areaspline crate's composition.
+    pub fn to_model(self) -> Composition {
+        match self {
+            CompositionMode::Sum => Composition::Sum,
+            CompositionMode::SmoothUnion => Composition::SmoothUnion,
+            CompositionMode::RUnion => Composition::RUnion,
+        }
+    }
+
+    /// From the areaspline crate's composition.
+    pub fn from_model(c: Composition) -> Self {
+        match c {
+            Composition::Sum => CompositionMode::Sum,
+            Composition::SmoothUnion => CompositionMode::SmoothUnion,
+            Composition::RUnion => CompositionMode::RUnion,
+        }
+    }
+}
+
+/// The symbolic model (pixel coordinates) of part rings with a kernel and a composition,
+/// recording the observation's size and frame.
+pub fn build_model(
+    part_rings: &[Vec<Vec<Point2<f64>>>],
+    kernel: &Kernel,
+    composition: CompositionMode,
+    width: usize,
+    height: usize,
+    frame: Option<&crate::observe::Frame>,
+) -> Model {
+    let parts = part_rings
+        .iter()
+        .enumerate()
+        .map(|(i, rings)| ModelPart {
+            id: i as u64,
+            rings: rings.clone(),
+        })
+        .collect();
+    let mut m = Model::new(kernel.clone(), parts);
+    m.composition = composition.to_model();
+    m.image = Some(ImageSize { width, height });
+    m.frame = frame.map(|f| neusoga_areaspline::Frame {
+        pixel_to_world: f.pixel_to_world,
+    });
+    m
+}
+
+/// Sample the composed field of a model on `grid`.
+pub fn compose_raster(model: &Model, grid: &Grid) -> Result<Array2<f64>, PipelineError> {
+    Ok(model.field()?.sample(grid)?)
+}
+
+/// The boundary `G = 1/2` of a model as closed rings: the field is sampled at pixel centres on
+/// a canvas grown by R + 2 px on each side (so curves close even for shapes touching the image
+/// border), contoured by marching squares and projected by Newton steps onto the exact curve
+/// ([`neusoga_areaspline::level_set`]).
+pub fn boundary_curve(model: &Model, rows: usize, cols: usize) -> Result<Vec<Vec<Point2<f64>>>, PipelineError> {
+    let pad = (model.kernel.radius().ceil() as usize) + 2;
+    let grid = Grid::new(
+        0.5 - pad as f64,
+        0.5 - pad as f64,
+        1.0,
+        1.0,
+        cols + 2 * pad,
+        rows + 2 * pad,
+    );
+    let field = model.field()?;
+    let raster = field.sample(&grid)?;
+    let mut curves = neusoga_areaspline::level_set(&field, &raster, &grid, model.level)?;
+    curves.retain(|c| c.len() >= 3);
+    Ok(curves)
+}
+
+fn lost_features(
+    topology: &Topology,
+    geometry: &PartsGeometry,
+    model_mask: &Array2<bool>,
+    betti_model: Betti,
+) -> Vec<String> {
+    let mut lost = Vec::new();
+    if let PartsGeometry::Separate(gs) = geometry {
+        for g in gs {
+            for d in &g.dropped {
+                let c = g.contours.get(d.contour);
+                let kind = if c.map(|c| c.is_hole).unwrap_or(false) { "hole" } else { "component" };
+                lost.push(format!("{kind} ring {} dropped by stage G: {:?}", d.contour, d.reason));
+            }
+        }
+    }
+    // Holes whose void centre is inside {G ≥ 1/2}.
+    for v in &topology.voids {
+        let [r, c] = v.pixel;
+        if model_mask.get((r, c)).copied().unwrap_or(false) {
+            lost.push(format!(
+                "hole {} (void at ({:.1}, {:.1}), radius {:.2} px) is filled in the model",
+                v.hole, v.center[0], v.center[1], v.radius
+            ));
+        }
+    }
+    if betti_model.b0 < topology.betti.b0 {
+        lost.push(format!(
+            "{} component(s) lost (b0 {} -> {})",
+            topology.betti.b0 - betti_model.b0,
+            topology.betti.b0,
+            betti_model.b0
+        ));
+    }
+    lost
+}
