@@ -4,8 +4,9 @@
 //! pixel in the same column. It runs as a forward sweep and a backward sweep across whole rows
 //! (each row reads the previous one), so memory is walked contiguously and the loops vectorise.
 //! Pass 2 (horizontal) computes, per row, the lower envelope of the parabolas
-//! `x ↦ (x − i)²·wc + g(i)²·wr` (Meijster et al. 2000, the same envelope as
-//! Felzenszwalb–Huttenlocher) and evaluates it at every pixel of the row.
+//! `x ↦ (x − i)²·wc + g(i)²·wr` (the envelope of Meijster et al. 2000 / Felzenszwalb–
+//! Huttenlocher, built with Maurer et al.'s division-free removal test) and evaluates it at every
+//! pixel of the row.
 //!
 //! The backward sweep is fused with pass 2: as soon as a row's `g` is final it is enveloped while
 //! still in cache. For parallelism the rows are cut into blocks; each block sweeps locally and the
@@ -16,9 +17,10 @@
 //! pixel can beat that pixel inside the run, so every run of foreground is enveloped on its own
 //! with the two bounding background pixels as extra candidates.
 //!
-//! With unit spacing every intermediate value is an integer below 2⁵³, so the `f64` arithmetic is
-//! exact (the division in the separator is correctly rounded and only its floor is used, which is
-//! exact for these magnitudes); squared distances are therefore integer-exact.
+//! The envelope is built with a division-free test (is the middle of three parabolas hidden?)
+//! and read back with one forward pointer. With unit spacing it runs in `i64` (or `i128` for
+//! extents of 2²⁰ and more), so squared distances are integer-exact; anisotropic spacing uses
+//! `f64`.
 
 /// `g` values at or above this mean "no background in this column on that side".
 pub(crate) const BIG: u32 = 1 << 31;
@@ -35,21 +37,162 @@ pub(crate) struct Params {
     pub wc: f64,
     /// Whether the pixels just outside the array are background.
     pub outside: bool,
+    /// Arithmetic of the envelope (set by [`run`] from the spacing and the extent).
+    mode: Mode,
 }
 
-/// Per-thread scratch of the envelope: candidate positions, values and interval starts.
+impl Params {
+    /// Parameters for squared spacings `wr`, `wc`.
+    pub(crate) fn new(wr: f64, wc: f64, outside: bool) -> Self {
+        Self {
+            wr,
+            wc,
+            outside,
+            mode: Mode::Auto,
+        }
+    }
+}
+
+/// Which number type the envelope computes in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Mode {
+    /// Chosen by [`run`] from the spacing and the extent.
+    Auto,
+    /// Unit spacing, extents where every product fits `i64`.
+    Int64,
+    /// Unit spacing, huge extents.
+    Int128,
+    /// Anisotropic spacing.
+    Float,
+}
+
+/// Number type of the envelope: squared distances and the division-free hidden-parabola test.
+trait Arith: Copy + PartialOrd + Default {
+    /// The height `g²·wr` of the parabola of a column at vertical distance `g`.
+    fn height(g: u32, p: &Params) -> Self;
+    /// Whether the parabola of `v` is nowhere strictly below both neighbours `u < v < w` on the
+    /// lower envelope of `x ↦ wc·(x − i)² + f_i` (its intersection with `u` is not left of its
+    /// intersection with `w`): `f_v(w−u) − f_u(w−v) − f_w(v−u) − wc(v−u)(w−v)(w−u) ≥ 0`.
+    fn hidden(u: i64, fu: Self, v: i64, fv: Self, w: i64, fw: Self, p: &Params) -> bool;
+    /// The first integer `x` at which the parabola of `v` is not above that of `u < v`:
+    /// `⌈(f_v − f_u + wc(v−u)(v+u)) / (2wc(v−u))⌉`, clamped to `[lo, hi]`.
+    fn boundary(u: i64, fu: Self, v: i64, fv: Self, p: &Params, lo: i64, hi: i64) -> i64;
+    /// The value as `f64`.
+    fn to_f64(self) -> f64;
+}
+
+impl Arith for i64 {
+    #[inline(always)]
+    fn height(g: u32, _p: &Params) -> Self {
+        let g = g as i64;
+        g * g
+    }
+    #[inline(always)]
+    fn hidden(u: i64, fu: Self, v: i64, fv: Self, w: i64, fw: Self, _p: &Params) -> bool {
+        let (vu, wv, wu) = (v - u, w - v, w - u);
+        fv * wu - fu * wv - fw * vu - vu * wv * wu >= 0
+    }
+    #[inline(always)]
+    fn boundary(u: i64, fu: Self, v: i64, fv: Self, _p: &Params, lo: i64, hi: i64) -> i64 {
+        let num = fv - fu + (v - u) * (v + u);
+        let den = 2 * (v - u);
+        // Ceiling division for den > 0.
+        let t = -((-num).div_euclid(den));
+        t.clamp(lo, hi)
+    }
+    #[inline(always)]
+    fn to_f64(self) -> f64 {
+        self as f64
+    }
+}
+
+impl Arith for i128 {
+    #[inline(always)]
+    fn height(g: u32, _p: &Params) -> Self {
+        let g = g as i128;
+        g * g
+    }
+    #[inline(always)]
+    fn hidden(u: i64, fu: Self, v: i64, fv: Self, w: i64, fw: Self, _p: &Params) -> bool {
+        let (vu, wv, wu) = ((v - u) as i128, (w - v) as i128, (w - u) as i128);
+        fv * wu - fu * wv - fw * vu - vu * wv * wu >= 0
+    }
+    #[inline(always)]
+    fn boundary(u: i64, fu: Self, v: i64, fv: Self, _p: &Params, lo: i64, hi: i64) -> i64 {
+        let (u, v) = (u as i128, v as i128);
+        let num = fv - fu + (v - u) * (v + u);
+        let den = 2 * (v - u);
+        let t = -((-num).div_euclid(den));
+        t.clamp(lo as i128, hi as i128) as i64
+    }
+    #[inline(always)]
+    fn to_f64(self) -> f64 {
+        self as f64
+    }
+}
+
+impl Arith for f64 {
+    #[inline(always)]
+    fn height(g: u32, p: &Params) -> Self {
+        let g = g as f64;
+        g * g * p.wr
+    }
+    #[inline(always)]
+    fn hidden(u: i64, fu: Self, v: i64, fv: Self, w: i64, fw: Self, p: &Params) -> bool {
+        let (vu, wv, wu) = ((v - u) as f64, (w - v) as f64, (w - u) as f64);
+        fv * wu - fu * wv - fw * vu - p.wc * (vu * wv * wu) >= 0.0
+    }
+    #[inline(always)]
+    fn boundary(u: i64, fu: Self, v: i64, fv: Self, p: &Params, lo: i64, hi: i64) -> i64 {
+        let (uf, vf) = (u as f64, v as f64);
+        let q = (fv - fu + p.wc * (vf - uf) * (vf + uf)) / (2.0 * p.wc * (vf - uf));
+        if q.is_nan() || q <= lo as f64 {
+            return lo;
+        }
+        if q >= hi as f64 {
+            return hi;
+        }
+        let t = q as i64;
+        if (t as f64) < q {
+            t + 1
+        } else {
+            t
+        }
+    }
+    #[inline(always)]
+    fn to_f64(self) -> f64 {
+        self
+    }
+}
+
+/// Per-thread scratch of the envelope: candidate positions and heights.
 pub(crate) struct Scratch {
     s: Vec<i64>,
-    f: Vec<f64>,
-    t: Vec<i64>,
+    fi: Vec<i64>,
+    fw: Vec<i128>,
+    ff: Vec<f64>,
 }
 
 impl Scratch {
-    fn new(nc: usize) -> Self {
+    fn new(nc: usize, mode: Mode) -> Self {
+        let n = nc + 2;
         Self {
-            s: vec![0; nc + 2],
-            f: vec![0.0; nc + 2],
-            t: vec![0; nc + 2],
+            s: vec![0; n],
+            fi: if mode == Mode::Int64 {
+                vec![0; n]
+            } else {
+                Vec::new()
+            },
+            fw: if mode == Mode::Int128 {
+                vec![0; n]
+            } else {
+                Vec::new()
+            },
+            ff: if mode == Mode::Float {
+                vec![0.0; n]
+            } else {
+                Vec::new()
+            },
         }
     }
 }
@@ -72,62 +215,72 @@ pub(crate) trait RowSink: Sync {
     );
 }
 
-#[inline(always)]
-fn cost(x: i64, i: i64, fi: f64, wc: f64) -> f64 {
-    let d = (x - i) as f64;
-    d * d * wc + fi
+/// Receives the envelope of one row as segments.
+pub(crate) trait Segments {
+    /// Pixels `x0..x1` are background (distance 0, nearest background = themselves).
+    fn zeros(&mut self, x0: usize, x1: usize);
+    /// Pixels `x0..x1` have nearest candidate column `s` (−1 or `n` for the virtual outside
+    /// background) of height `f`: squared distance `wc·(x − s)² + f`.
+    fn segment(&mut self, x0: usize, x1: usize, s: i64, f: f64);
+    /// Pixels `x0..x1` have no background at all.
+    fn none(&mut self, x0: usize, x1: usize);
 }
 
-/// Pushes candidate `(u, fu)` onto the envelope of the run `[a, b)`.
+/// Pushes candidate `(w, fw)` onto the envelope stack `s[..len]`, `f[..len]`, removing the
+/// candidates it hides.
 #[inline(always)]
-fn push(sc: &mut Scratch, len: &mut usize, u: i64, fu: f64, a: i64, b: i64, wc: f64) {
-    let (s, f, t) = (&mut sc.s, &mut sc.f, &mut sc.t);
-    while *len > 0 {
-        let k = *len - 1;
-        if cost(t[k], s[k], f[k], wc) > cost(t[k], u, fu, wc) {
-            *len = k;
-        } else {
-            break;
+fn push<V: Arith>(s: &mut [i64], f: &mut [V], len: &mut usize, w: i64, fw: V, p: &Params) {
+    let mut l = *len;
+    if l >= 2 {
+        let (mut v, mut fv) = (s[l - 1], f[l - 1]);
+        let (mut u, mut fu) = (s[l - 2], f[l - 2]);
+        while V::hidden(u, fu, v, fv, w, fw, p) {
+            l -= 1;
+            if l < 2 {
+                break;
+            }
+            v = u;
+            fv = fu;
+            u = s[l - 2];
+            fu = f[l - 2];
         }
     }
-    if *len == 0 {
-        s[0] = u;
-        f[0] = fu;
-        t[0] = a;
-        *len = 1;
-    } else {
-        let k = *len - 1;
-        let i = s[k];
-        let num = ((u - i) * (u + i)) as f64 * wc + (fu - f[k]);
-        let den = (2 * (u - i)) as f64 * wc;
-        let w = ((num / den).floor() as i64 + 1).max(t[k] + 1);
-        if w < b {
-            s[*len] = u;
-            f[*len] = fu;
-            t[*len] = w;
-            *len += 1;
-        }
+    s[l] = w;
+    f[l] = fw;
+    *len = l + 1;
+}
+
+/// Lower envelope along one row, reported to `out` as segments covering `0..g.len()`.
+#[inline(always)]
+pub(crate) fn row_pass<O: Segments>(g: &[u32], p: &Params, sc: &mut Scratch, out: &mut O) {
+    match p.mode {
+        Mode::Int64 => row_pass_in::<i64, O>(g, p, &mut sc.s, &mut sc.fi, out),
+        Mode::Int128 => row_pass_in::<i128, O>(g, p, &mut sc.s, &mut sc.fw, out),
+        Mode::Float | Mode::Auto => row_pass_in::<f64, O>(g, p, &mut sc.s, &mut sc.ff, out),
     }
 }
 
-/// Lower envelope along one row. Calls `emit(x, squared_distance, nearest_column)` once for every
-/// `x` in `0..g.len()`; `nearest_column` is −1 or `g.len()` for the virtual background outside
-/// the array, and −1 with `+∞` when there is no candidate at all.
 #[inline(always)]
-pub(crate) fn row_pass<E: FnMut(usize, f64, i64)>(
+fn row_pass_in<V: Arith, O: Segments>(
     g: &[u32],
     p: &Params,
-    sc: &mut Scratch,
-    mut emit: E,
+    s: &mut [i64],
+    f: &mut [V],
+    out: &mut O,
 ) {
     let n = g.len();
-    let wc = p.wc;
-    let wr = p.wr;
+    if s.len() < n + 2 || f.len() < n + 2 {
+        return;
+    }
     let mut x = 0usize;
     while x < n {
         if g[x] == 0 {
-            emit(x, 0.0, x as i64);
-            x += 1;
+            let mut y = x + 1;
+            while y < n && g[y] == 0 {
+                y += 1;
+            }
+            out.zeros(x, y);
+            x = y;
             continue;
         }
         let a = x;
@@ -138,30 +291,31 @@ pub(crate) fn row_pass<E: FnMut(usize, f64, i64)>(
         let (ai, bi) = (a as i64, b as i64);
         let mut len = 0usize;
         if a > 0 || p.outside {
-            push(sc, &mut len, ai - 1, 0.0, ai, bi, wc);
+            push(s, f, &mut len, ai - 1, V::default(), p);
         }
-        for u in a..b {
-            let gu = g[u];
+        for (u, &gu) in (a..b).zip(&g[a..b]) {
             if gu < BIG {
-                let gf = gu as f64;
-                push(sc, &mut len, u as i64, gf * gf * wr, ai, bi, wc);
+                push(s, f, &mut len, u as i64, V::height(gu, p), p);
             }
         }
         if b < n || p.outside {
-            push(sc, &mut len, bi, 0.0, ai, bi, wc);
+            push(s, f, &mut len, bi, V::default(), p);
         }
         if len == 0 {
-            for xx in a..b {
-                emit(xx, f64::INFINITY, -1);
-            }
+            out.none(a, b);
         } else {
-            let mut k = len - 1;
-            for xx in (a..b).rev() {
-                let xi = xx as i64;
-                while sc.t[k] > xi && k > 0 {
-                    k -= 1;
+            // Entry k owns the integers from its boundary with k − 1 to that of k + 1.
+            let mut start = ai;
+            for k in 0..len {
+                let end = if k + 1 < len {
+                    V::boundary(s[k], f[k], s[k + 1], f[k + 1], p, start, bi)
+                } else {
+                    bi
+                };
+                if end > start {
+                    out.segment(start as usize, end as usize, s[k], f[k].to_f64());
+                    start = end;
                 }
-                emit(xx, cost(xi, sc.s[k], sc.f[k], wc), sc.s[k]);
             }
         }
         x = b;
@@ -226,6 +380,18 @@ pub(crate) fn run<S: RowSink>(
     debug_assert!(nr <= MAX_ROWS);
     debug_assert_eq!(mask.len(), nr * nc);
     debug_assert_eq!(out.len(), nr * nc);
+    let mut p = *p;
+    p.mode = if p.mode != Mode::Auto {
+        p.mode
+    } else if p.wr != 1.0 || p.wc != 1.0 {
+        Mode::Float
+    } else if nr.max(nc) < (1 << 20) {
+        // |products| ≤ nr²·nc + nc³ < 2⁶² here.
+        Mode::Int64
+    } else {
+        Mode::Int128
+    };
+    let p = &p;
     let blocks = blocks.clamp(1, nr);
     let rpb = nr.div_ceil(blocks);
     let blocks = nr.div_ceil(rpb);
@@ -318,7 +484,7 @@ pub(crate) fn run<S: RowSink>(
         let rows = gb.len() / nc;
         let a = k * rpb;
         let mut next = down.clone();
-        let mut sc = Scratch::new(nc);
+        let mut sc = Scratch::new(nc, p.mode);
         for lr in (0..rows).rev() {
             let off = (lr + 1) as u32;
             let grow = &gb[lr * nc..(lr + 1) * nc];
@@ -358,6 +524,37 @@ pub(crate) fn run<S: RowSink>(
 /// Writes `sqrt(d²)` rounded to `f32`.
 pub(crate) struct DistSink;
 
+struct DistRow<'a> {
+    out: &'a mut [f32],
+    wc: f64,
+}
+
+impl Segments for DistRow<'_> {
+    #[inline(always)]
+    fn zeros(&mut self, x0: usize, x1: usize) {
+        if let Some(o) = self.out.get_mut(x0..x1) {
+            o.fill(0.0);
+        }
+    }
+    #[inline(always)]
+    fn segment(&mut self, x0: usize, x1: usize, s: i64, f: f64) {
+        let wc = self.wc;
+        if let Some(o) = self.out.get_mut(x0..x1) {
+            let d0 = (x0 as i64 - s) as f64;
+            for (j, v) in o.iter_mut().enumerate() {
+                let d = d0 + j as f64;
+                *v = (d * d * wc + f).sqrt() as f32;
+            }
+        }
+    }
+    #[inline(always)]
+    fn none(&mut self, x0: usize, x1: usize) {
+        if let Some(o) = self.out.get_mut(x0..x1) {
+            o.fill(f32::INFINITY);
+        }
+    }
+}
+
 impl RowSink for DistSink {
     type Out = f32;
     #[inline]
@@ -371,16 +568,43 @@ impl RowSink for DistSink {
         p: &Params,
         sc: &mut Scratch,
     ) {
-        row_pass(g, p, sc, |x, d2, _| {
-            if let Some(o) = out.get_mut(x) {
-                *o = d2.sqrt() as f32;
-            }
-        });
+        row_pass(g, p, sc, &mut DistRow { out, wc: p.wc });
     }
 }
 
 /// Writes the squared distance as `f64`.
 pub(crate) struct SqSink;
+
+struct SqRow<'a> {
+    out: &'a mut [f64],
+    wc: f64,
+}
+
+impl Segments for SqRow<'_> {
+    #[inline(always)]
+    fn zeros(&mut self, x0: usize, x1: usize) {
+        if let Some(o) = self.out.get_mut(x0..x1) {
+            o.fill(0.0);
+        }
+    }
+    #[inline(always)]
+    fn segment(&mut self, x0: usize, x1: usize, s: i64, f: f64) {
+        let wc = self.wc;
+        if let Some(o) = self.out.get_mut(x0..x1) {
+            let d0 = (x0 as i64 - s) as f64;
+            for (j, v) in o.iter_mut().enumerate() {
+                let d = d0 + j as f64;
+                *v = d * d * wc + f;
+            }
+        }
+    }
+    #[inline(always)]
+    fn none(&mut self, x0: usize, x1: usize) {
+        if let Some(o) = self.out.get_mut(x0..x1) {
+            o.fill(f64::INFINITY);
+        }
+    }
+}
 
 impl RowSink for SqSink {
     type Out = f64;
@@ -395,17 +619,58 @@ impl RowSink for SqSink {
         p: &Params,
         sc: &mut Scratch,
     ) {
-        row_pass(g, p, sc, |x, d2, _| {
-            if let Some(o) = out.get_mut(x) {
-                *o = d2;
-            }
-        });
+        row_pass(g, p, sc, &mut SqRow { out, wc: p.wc });
     }
 }
 
 /// Writes the `(row, col)` of the nearest background pixel (requires `outside == false` and at
 /// least one background pixel).
 pub(crate) struct FeatureSink;
+
+struct FeatureRow<'a> {
+    out: &'a mut [[u32; 2]],
+    mask: &'a [bool],
+    g: &'a [u32],
+    nr: usize,
+    r: usize,
+}
+
+impl Segments for FeatureRow<'_> {
+    fn zeros(&mut self, x0: usize, x1: usize) {
+        let r = self.r as u32;
+        if let Some(o) = self.out.get_mut(x0..x1) {
+            for (x, v) in (x0..x1).zip(o) {
+                *v = [r, x as u32];
+            }
+        }
+    }
+    fn segment(&mut self, x0: usize, x1: usize, s: i64, _f: f64) {
+        let nc = self.g.len();
+        let feature = if s < 0 || s as usize >= nc {
+            [u32::MAX, u32::MAX]
+        } else {
+            let i = s as usize;
+            let r = self.r;
+            let gi = self.g[i] as usize;
+            // The nearest background in column `i` is `gi` rows above or below.
+            let above = r >= gi && !self.mask.get((r - gi) * nc + i).copied().unwrap_or(true);
+            let row = if above {
+                r - gi
+            } else {
+                (r + gi).min(self.nr.saturating_sub(1))
+            };
+            [row as u32, i as u32]
+        };
+        if let Some(o) = self.out.get_mut(x0..x1) {
+            o.fill(feature);
+        }
+    }
+    fn none(&mut self, x0: usize, x1: usize) {
+        if let Some(o) = self.out.get_mut(x0..x1) {
+            o.fill([u32::MAX, u32::MAX]);
+        }
+    }
+}
 
 impl RowSink for FeatureSink {
     type Out = [u32; 2];
@@ -419,24 +684,18 @@ impl RowSink for FeatureSink {
         p: &Params,
         sc: &mut Scratch,
     ) {
-        let nc = g.len();
-        row_pass(g, p, sc, |x, _d2, i| {
-            let Some(o) = out.get_mut(x) else { return };
-            if i < 0 || i as usize >= nc {
-                *o = [u32::MAX, u32::MAX];
-                return;
-            }
-            let i = i as usize;
-            let gi = g[i] as usize;
-            // The nearest background in column `i` is `gi` rows above or below.
-            let above = r >= gi && !mask.get((r - gi) * nc + i).copied().unwrap_or(true);
-            let row = if above {
-                r - gi
-            } else {
-                (r + gi).min(nr.saturating_sub(1))
-            };
-            *o = [row as u32, i as u32];
-        });
+        row_pass(
+            g,
+            p,
+            sc,
+            &mut FeatureRow {
+                out,
+                mask,
+                g,
+                nr,
+                r,
+            },
+        );
     }
 }
 
@@ -446,11 +705,19 @@ mod tests {
     use proptest::prelude::*;
 
     fn run_sq(mask: &[bool], nr: usize, nc: usize, outside: bool, blocks: usize) -> Vec<f64> {
-        let p = Params {
-            wr: 1.0,
-            wc: 1.0,
-            outside,
-        };
+        run_mode(mask, nr, nc, outside, blocks, Mode::Auto)
+    }
+
+    fn run_mode(
+        mask: &[bool],
+        nr: usize,
+        nc: usize,
+        outside: bool,
+        blocks: usize,
+        mode: Mode,
+    ) -> Vec<f64> {
+        let mut p = Params::new(1.0, 1.0, outside);
+        p.mode = mode;
         let mut out = vec![0.0; nr * nc];
         run(mask, nr, nc, &p, blocks, &SqSink, &mut out);
         out
@@ -470,7 +737,10 @@ mod tests {
             }).collect();
             let one = run_sq(&mask, nr, nc, outside, 1);
             let many = run_sq(&mask, nr, nc, outside, blocks);
-            prop_assert_eq!(one, many);
+            prop_assert_eq!(&one, &many);
+            // The three arithmetics agree exactly for unit spacing at these sizes.
+            prop_assert_eq!(&one, &run_mode(&mask, nr, nc, outside, 1, Mode::Int128));
+            prop_assert_eq!(&one, &run_mode(&mask, nr, nc, outside, 1, Mode::Float));
         }
     }
 }

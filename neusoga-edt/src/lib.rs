@@ -114,11 +114,11 @@ impl EdtOptions {
         if !(row.is_finite() && col.is_finite() && row > 0.0 && col > 0.0) {
             return Err(EdtError::InvalidSpacing { row, col });
         }
-        Ok(core::Params {
-            wr: row * row,
-            wc: col * col,
-            outside: self.outside_is_background,
-        })
+        Ok(core::Params::new(
+            row * row,
+            col * col,
+            self.outside_is_background,
+        ))
     }
 }
 
@@ -178,11 +178,7 @@ fn drive_limited<S: core::RowSink>(
     let (nr, nc) = mask.dim();
     if nr > max_rows && nc <= max_rows {
         // Tall mask: the transform of the transpose, with the spacing swapped, transposed back.
-        let pt = core::Params {
-            wr: p.wc,
-            wc: p.wr,
-            outside: p.outside,
-        };
+        let pt = core::Params::new(p.wc, p.wr, p.outside);
         let t = drive_limited(mask.t(), pt, parallel, fill, sink, |v| v, max_rows, blocks);
         return t.t().as_standard_layout().mapv(transpose_out);
     }
@@ -210,11 +206,7 @@ fn drive_limited<S: core::RowSink>(
 /// assert_eq!(d, array![[2.0f32, 1.0, 0.0]]);
 /// ```
 pub fn distance_transform(mask: ArrayView2<'_, bool>) -> Array2<f32> {
-    let p = core::Params {
-        wr: 1.0,
-        wc: 1.0,
-        outside: false,
-    };
+    let p = core::Params::new(1.0, 1.0, false);
     drive(mask, p, true, 0.0f32, core::DistSink, |v| v)
 }
 
