@@ -1,2 +1,447 @@
-//! Observations: masks, images, point clouds, meshes and COCO annotations turned into binary
-//! masks with a pixel → world frame. (Being built.)
+//! Observations (layer O): masks, images, point clouds, meshes and COCO annotations turned into
+//! binary masks with a pixel → world [`Frame`].
+//!
+//! [`load`] picks the format from the file extension (or [`ObserveOptions::format`]) and returns
+//! one [`Observation`] per view (3-D inputs) or per selected object (COCO "every instance").
+//!
+//! # Inputs
+//!
+//! | format | extensions | what becomes the mask |
+//! |---|---|---|
+//! | mask image | png jpg jpeg bmp gif tif tiff webp pgm pbm ppm pnm | `luma > threshold`, or `alpha > threshold` when an alpha channel is present and not uniformly opaque; `invert` flips |
+//! | ModelNet40 cloud | txt | `x,y,z[,nx,ny,nz]` per line (commas; whitespace also accepted) |
+//! | XYZ cloud | xyz | `x y z ...` per line (whitespace) |
+//! | PLY cloud / mesh | ply | ASCII, binary little- or big-endian; `vertex` x/y/z of any numeric type; a `face` element with a vertex-index list makes it a mesh |
+//! | OFF mesh | off | ModelNet40's quirks: header glued to the counts (`OFF1234 5678 0`), CRLF, comments, polygons (fan-triangulated), duplicated vertices |
+//! | OBJ mesh | obj | `v` and `f` (`a`, `a/b`, `a//c`, `a/b/c`, negative indices) |
+//! | COCO | json | `instances_*.json`: polygons, uncompressed and compressed RLE; selection by [`CocoSelection`] |
+//!
+//! An RGB image can be attached to any raster observation with [`ObserveOptions::image`] (for
+//! SAM); its size must equal the mask's.
+//!
+//! # Projection (3-D inputs)
+//!
+//! The data is normalised to the unit ball ([`Normalization`]: centre of the bounding box,
+//! scale = largest distance from it), projected orthographically onto the view's plane
+//! ([`View::basis`]: `u` right, `v` up), and placed on a square `resolution × resolution` canvas
+//! keeping the aspect ratio: with the default [`Fit::Bounds`] the projected bounding box is
+//! centred and its longer side spans `resolution · (1 − 2·margin)` pixels (default margin 5 %
+//! per side, so 26 px at 512²). See [`Projection`].
+//!
+//! The frame maps pixels to the input's own units along `u` and `v` (y up), so it flips
+//! orientation; for ModelNet40 `.txt` clouds these are the normalised coordinates.
+//!
+//! Meshes are rasterised as filled triangles tested at pixel centres: the exact silhouette
+//! ([`fill_triangle`]).
+//!
+//! # Point clouds: splat and closing rule
+//!
+//! Each point sets the pixel it falls in. The *spacing* `δ` is the
+//! [`PointOptions::spacing_quantile`] (default 0.9) of the 3-D nearest-neighbour distances
+//! (coincident duplicates skipped; at most 4096 query points) converted to pixels. Then, with
+//! Euclidean discs on the exact EDT:
+//!
+//! * splat radius `s = splat_factor · δ` (default factor 0.5, clamped to `[0, resolution/4]`):
+//!   the samples lie on the surface, so the outermost ones sit up to about half a spacing inside
+//!   the true silhouette;
+//! * closing radius `r = closing_factor · δ` (default factor 1.0, clamped to
+//!   `[1, resolution/4]`): the projection of a surface sampled every `δ` has no hole wider than
+//!   about `δ`, so a closing by `r` makes it solid, while gaps wider than `2r` (the slats of a
+//!   chair back, a bicycle frame) stay open.
+//!
+//! The mask is `{EDT(D) > r}` with `D = {EDT(¬seeds) ≤ s + r}` (dilate by `s + r`, erode by `r`).
+//! Both radii can be fixed in pixels ([`PointOptions::splat_radius`],
+//! [`PointOptions::closing_radius`]).
+//!
+//! # Other frames
+//!
+//! Mask images and COCO annotations keep pixel coordinates: their frame is the identity.
+//!
+//! # Errors
+//!
+//! Every failure is an [`ObserveError`] whose message is one line naming the file, the line,
+//! byte offset or field, and what was expected. Nothing panics on user data; headers are never
+//! trusted for allocation sizes, and images are decoded with [`image::Limits`].
+
+mod coco;
+mod error;
+mod frame;
+mod mesh;
+mod ply;
+mod points;
+mod project;
+mod raster;
+
+use std::path::{Path, PathBuf};
+
+use image::RgbImage;
+use nalgebra::Point3;
+use ndarray::Array2;
+
+pub use coco::{
+    decode_rle, encode_rle, rasterize_polygons, rle_from_string, rle_to_string, CocoAnnotation,
+    CocoCategory, CocoFile, CocoImage, CocoSegmentation,
+};
+pub use error::ObserveError;
+pub use frame::{Frame, View};
+pub use mesh::Mesh;
+pub use project::{
+    close_mask, fill_triangle, nearest_neighbor_distances, project_mesh, project_points,
+    project_points_with_radii, rasterize_triangles, Normalization, Projection, SplatRadii,
+};
+pub use raster::{boundary_pixels, decode_image, image_to_mask, load_mask_image, load_rgb_image};
+
+/// One observation: a binary mask, optionally the RGB image it came from, and its frame.
+#[derive(Clone, Debug)]
+pub struct Observation {
+    /// The object mask, `[row, col]`, `true` = object.
+    pub mask: Array2<bool>,
+    /// The RGB image of the same size (COCO photographs, [`ObserveOptions::image`]).
+    pub image: Option<RgbImage>,
+    /// Pixel → world map.
+    pub frame: Frame,
+    /// Where it came from (the file path, with `#ann=ID` etc. for COCO selections).
+    pub source: String,
+    /// The view (`xy`, `xz`, `yz`, `d1,1,1`) for 3-D inputs, `image` for rasters, `coco` for
+    /// annotations.
+    pub view: String,
+    /// Size of the input: points of a cloud, vertices of a mesh, polygon vertices of a COCO
+    /// polygon annotation, boundary pixels of a mask image or RLE.
+    pub input_points: usize,
+}
+
+/// An input format (normally chosen from the file extension).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// A mask image in any format the `image` crate reads.
+    MaskImage,
+    /// ModelNet40 `.txt` point cloud (`x,y,z[,nx,ny,nz]`).
+    ModelNetTxt,
+    /// `.xyz` point cloud (whitespace separated).
+    Xyz,
+    /// `.ply` point cloud or mesh.
+    Ply,
+    /// `.off` mesh.
+    Off,
+    /// `.obj` mesh.
+    Obj,
+    /// COCO `instances_*.json`.
+    Coco,
+}
+
+impl Format {
+    /// The format for a file extension (case-insensitive), or `None`.
+    pub fn from_extension(ext: &str) -> Option<Format> {
+        Some(match ext.to_ascii_lowercase().as_str() {
+            "png" | "jpg" | "jpeg" | "bmp" | "gif" | "tif" | "tiff" | "webp" | "pgm" | "pbm"
+            | "ppm" | "pnm" => Format::MaskImage,
+            "txt" => Format::ModelNetTxt,
+            "xyz" => Format::Xyz,
+            "ply" => Format::Ply,
+            "off" => Format::Off,
+            "obj" => Format::Obj,
+            "json" => Format::Coco,
+            _ => return None,
+        })
+    }
+
+    /// The format of a path, from its extension.
+    pub fn from_path(path: &Path) -> Result<Format, ObserveError> {
+        let ext = path
+            .extension()
+            .map(|e| e.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        Format::from_extension(&ext).ok_or_else(|| ObserveError::UnknownFormat {
+            path: path.to_path_buf(),
+            extension: ext,
+        })
+    }
+}
+
+/// How the projected data is placed on the canvas.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Fit {
+    /// Centre the projected bounding box; its longer side spans the canvas minus the margins
+    /// (default: every view uses the full resolution).
+    #[default]
+    Bounds,
+    /// Centre the unit disc of the normalised data; it spans the canvas minus the margins (the
+    /// same scale in every view).
+    UnitSphere,
+}
+
+/// How a COCO annotation file is narrowed to objects.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum CocoSelection {
+    /// No selection: loading a COCO file is an error that says how to select.
+    #[default]
+    None,
+    /// One annotation by its `id` (`--ann-id ID`).
+    Annotation(u64),
+    /// The annotations of one image (`--image-id ID`), optionally of one category
+    /// (`--category NAME`, the category's `name`), merged into one mask or only the largest.
+    Image {
+        /// The image's `id`.
+        image_id: u64,
+        /// A category name; `None` = every category.
+        category: Option<String>,
+        /// Union of all matching instances, or only the largest.
+        instances: Instances,
+    },
+    /// Every instance of a category across the file, one observation each (in file order, at
+    /// most `limit` of them, `None` = all).
+    Category {
+        /// The category's `name`.
+        name: String,
+        /// The most observations to return.
+        limit: Option<usize>,
+    },
+}
+
+/// Which of several matching COCO instances make the mask.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Instances {
+    /// The union of all of them (default).
+    #[default]
+    All,
+    /// The one with the largest mask area.
+    Largest,
+}
+
+/// How point clouds become solid silhouettes (see the module documentation for the rule).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PointOptions {
+    /// Quantile of the 3-D nearest-neighbour distances taken as the point spacing δ.
+    /// Default 0.9.
+    pub spacing_quantile: f64,
+    /// Splat radius = `splat_factor · δ` (px). Default 0.5.
+    pub splat_factor: f64,
+    /// Closing radius = `closing_factor · δ` (px, at least 1). Default 1.0.
+    pub closing_factor: f64,
+    /// A fixed splat radius in pixels instead of the rule. Default `None`.
+    pub splat_radius: Option<f64>,
+    /// A fixed closing radius in pixels instead of the rule. Default `None`.
+    pub closing_radius: Option<f64>,
+}
+
+impl Default for PointOptions {
+    fn default() -> Self {
+        PointOptions {
+            spacing_quantile: 0.9,
+            splat_factor: 0.0,
+            closing_factor: 1.0,
+            splat_radius: None,
+            closing_radius: None,
+        }
+    }
+}
+
+/// Options of [`load`]. Every field has a documented default ([`Default`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObserveOptions {
+    /// Canvas side in pixels for 3-D inputs. Default 512.
+    pub resolution: usize,
+    /// Views for 3-D inputs, one observation each. Default `[View::Xy]`.
+    pub views: Vec<View>,
+    /// Margin on each side of the canvas as a fraction of `resolution`, in `[0, 0.5)`.
+    /// Default 0.05.
+    pub margin: f64,
+    /// How the projection is placed on the canvas. Default [`Fit::Bounds`].
+    pub fit: Fit,
+    /// Mask images: a pixel is object when its luma (or alpha) is `> threshold`. Default 127.
+    pub threshold: u8,
+    /// Mask images: use the alpha channel when there is one that is not uniformly opaque.
+    /// Default `true`.
+    pub use_alpha: bool,
+    /// Flip object and background of mask images. Default `false`.
+    pub invert: bool,
+    /// Point-cloud splatting and closing.
+    pub points: PointOptions,
+    /// COCO selection. Default [`CocoSelection::None`].
+    pub coco: CocoSelection,
+    /// An RGB image to attach (same size as the mask). For COCO this may also be a directory,
+    /// then the annotation's `file_name` is looked up in it. Default `None`.
+    pub image: Option<PathBuf>,
+    /// Force a format instead of guessing from the extension. Default `None`.
+    pub format: Option<Format>,
+    /// Largest accepted image side in pixels (checked from the header). Default 16384.
+    pub max_image_side: u32,
+    /// Largest accepted image area in pixels. Default 64 Mi (67 108 864).
+    pub max_image_pixels: u64,
+    /// Largest decoder allocation in bytes ([`image::Limits::max_alloc`]). Default 1 GiB.
+    pub max_image_bytes: u64,
+}
+
+impl Default for ObserveOptions {
+    fn default() -> Self {
+        ObserveOptions {
+            resolution: 512,
+            views: vec![View::Xy],
+            margin: 0.05,
+            fit: Fit::Bounds,
+            threshold: 127,
+            use_alpha: true,
+            invert: false,
+            points: PointOptions::default(),
+            coco: CocoSelection::None,
+            image: None,
+            format: None,
+            max_image_side: 16384,
+            max_image_pixels: 64 << 20,
+            max_image_bytes: 1 << 30,
+        }
+    }
+}
+
+/// Reads a whole text file (UTF-8; invalid bytes become U+FFFD and then fail to parse as
+/// numbers).
+fn read_text(path: &Path) -> Result<String, ObserveError> {
+    let bytes = std::fs::read(path).map_err(|e| error::io_error(path, e))?;
+    if bytes.iter().all(|b| b.is_ascii_whitespace()) {
+        return Err(ObserveError::Empty {
+            path: path.to_path_buf(),
+            expected: "data".into(),
+        });
+    }
+    Ok(match String::from_utf8(bytes) {
+        Ok(s) => s,
+        Err(e) => String::from_utf8_lossy(e.as_bytes()).into_owned(),
+    })
+}
+
+/// Loads a point cloud (`.txt`, `.xyz`, `.ply`; a PLY mesh gives its vertices).
+pub fn load_points(path: &Path) -> Result<Vec<Point3<f64>>, ObserveError> {
+    match Format::from_path(path)? {
+        Format::ModelNetTxt => {
+            points::parse_text_points(path, &read_text(path)?, points::Separator::Comma)
+        }
+        Format::Xyz => {
+            points::parse_text_points(path, &read_text(path)?, points::Separator::Whitespace)
+        }
+        Format::Ply => Ok(ply::load_ply(path)?.vertices),
+        _ => Err(ObserveError::UnknownFormat {
+            path: path.to_path_buf(),
+            extension: path
+                .extension()
+                .map(|e| e.to_string_lossy().into_owned())
+                .unwrap_or_default(),
+        }),
+    }
+}
+
+/// Loads a mesh (`.off`, `.obj`, or a `.ply` with faces).
+pub fn load_mesh(path: &Path) -> Result<Mesh, ObserveError> {
+    let mesh = match Format::from_path(path)? {
+        Format::Off => mesh::parse_off(path, &read_text(path)?)?,
+        Format::Obj => mesh::parse_obj(path, &read_text(path)?)?,
+        Format::Ply => ply::load_ply(path)?,
+        _ => {
+            return Err(ObserveError::UnknownFormat {
+                path: path.to_path_buf(),
+                extension: path
+                    .extension()
+                    .map(|e| e.to_string_lossy().into_owned())
+                    .unwrap_or_default(),
+            })
+        }
+    };
+    mesh.validate(path)?;
+    Ok(mesh)
+}
+
+fn views_or_default(opts: &ObserveOptions) -> Vec<View> {
+    if opts.views.is_empty() {
+        vec![View::Xy]
+    } else {
+        opts.views.clone()
+    }
+}
+
+/// Attaches `opts.image` (when set and not a directory) to a raster observation.
+fn attach_image(obs: &mut Observation, opts: &ObserveOptions) -> Result<(), ObserveError> {
+    if let Some(p) = &opts.image {
+        if p.is_dir() {
+            return Ok(());
+        }
+        let img = load_rgb_image(p, opts)?;
+        let (h, w) = obs.mask.dim();
+        if img.width() as usize != w || img.height() as usize != h {
+            return Err(ObserveError::InvalidOption {
+                option: "image".into(),
+                message: format!(
+                    "{} is {}x{} but the mask {} is {w}x{h}; expected the same size",
+                    p.display(),
+                    img.width(),
+                    img.height(),
+                    obs.source
+                ),
+            });
+        }
+        obs.image = Some(img);
+    }
+    Ok(())
+}
+
+/// Loads a file as observations: one per view for point clouds and meshes, one for a mask
+/// image, one or more for a COCO selection. See the module documentation.
+pub fn load(path: &Path, opts: &ObserveOptions) -> Result<Vec<Observation>, ObserveError> {
+    let format = match opts.format {
+        Some(f) => f,
+        None => Format::from_path(path)?,
+    };
+    let source = path.display().to_string();
+    match format {
+        Format::MaskImage => {
+            let mask = load_mask_image(path, opts)?;
+            let mut obs = Observation {
+                input_points: boundary_pixels(&mask),
+                mask,
+                image: None,
+                frame: Frame::identity(),
+                source,
+                view: "image".into(),
+            };
+            attach_image(&mut obs, opts)?;
+            Ok(vec![obs])
+        }
+        Format::ModelNetTxt | Format::Xyz => {
+            let sep = if format == Format::Xyz {
+                points::Separator::Whitespace
+            } else {
+                points::Separator::Comma
+            };
+            let pts = points::parse_text_points(path, &read_text(path)?, sep)?;
+            views_or_default(opts)
+                .iter()
+                .map(|v| project_points(&pts, v, opts, &source))
+                .collect()
+        }
+        Format::Ply => {
+            let mesh = ply::load_ply(path)?;
+            if mesh.triangles.is_empty() {
+                views_or_default(opts)
+                    .iter()
+                    .map(|v| project_points(&mesh.vertices, v, opts, &source))
+                    .collect()
+            } else {
+                views_or_default(opts)
+                    .iter()
+                    .map(|v| project_mesh(&mesh, v, opts, &source))
+                    .collect()
+            }
+        }
+        Format::Off | Format::Obj => {
+            let text = read_text(path)?;
+            let mesh = if format == Format::Off {
+                mesh::parse_off(path, &text)?
+            } else {
+                mesh::parse_obj(path, &text)?
+            };
+            views_or_default(opts)
+                .iter()
+                .map(|v| project_mesh(&mesh, v, opts, &source))
+                .collect()
+        }
+        Format::Coco => coco::load_coco(path, opts),
+    }
+}

@@ -1,0 +1,227 @@
+//! Pixel → world frames and orthographic views.
+
+use nalgebra::{Point2, Vector3};
+use serde::{Deserialize, Serialize};
+
+use super::error::ObserveError;
+
+/// An affine map from pixel coordinates (x right, y down, DESIGN §3) to world coordinates.
+///
+/// `pixel_to_world = [a, b, c, d, e, f]` maps `(x, y)` to `(a·x + b·y + c, d·x + e·y + f)`,
+/// the layout of `model.json`'s `frame` field (DESIGN §5).
+///
+/// ```
+/// use neusoga_pipeline::observe::Frame;
+/// use nalgebra::Point2;
+/// let f = Frame { pixel_to_world: [0.5, 0.0, -1.0, 0.0, -0.5, 1.0] };
+/// let inv = f.invert().unwrap();
+/// let p = Point2::new(3.0, 7.0);
+/// let q = inv.apply(f.apply(p));
+/// assert!((q - p).norm() < 1e-12);
+/// assert!(f.flips_orientation());
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Frame {
+    /// `[a, b, c, d, e, f]`: `x' = a·x + b·y + c`, `y' = d·x + e·y + f`.
+    pub pixel_to_world: [f64; 6],
+}
+
+impl Default for Frame {
+    /// The identity (world = pixel coordinates).
+    fn default() -> Self {
+        Frame::identity()
+    }
+}
+
+impl Frame {
+    /// The identity map: world coordinates are pixel coordinates (y down).
+    pub const fn identity() -> Frame {
+        Frame {
+            pixel_to_world: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0],
+        }
+    }
+
+    /// Maps a pixel-space point to world coordinates.
+    pub fn apply(&self, p: Point2<f64>) -> Point2<f64> {
+        let [a, b, c, d, e, f] = self.pixel_to_world;
+        Point2::new(a * p.x + b * p.y + c, d * p.x + e * p.y + f)
+    }
+
+    /// Determinant of the linear part (`a·e − b·d`): world area per pixel area, negative when
+    /// the frame flips orientation (y down → y up).
+    pub fn determinant(&self) -> f64 {
+        let [a, b, _, d, e, _] = self.pixel_to_world;
+        a * e - b * d
+    }
+
+    /// Whether the frame reverses orientation (then rings must be reversed when written in world
+    /// units so that outer rings keep a positive area, DESIGN §3).
+    pub fn flips_orientation(&self) -> bool {
+        self.determinant() < 0.0
+    }
+
+    /// The inverse map (world → pixel), as a frame; `None` when the linear part is singular or
+    /// not finite.
+    pub fn invert(&self) -> Option<Frame> {
+        let [a, b, c, d, e, f] = self.pixel_to_world;
+        let det = a * e - b * d;
+        if det == 0.0 || !det.is_finite() {
+            return None;
+        }
+        let ia = e / det;
+        let ib = -b / det;
+        let id = -d / det;
+        let ie = a / det;
+        let out = [ia, ib, -(ia * c + ib * f), id, ie, -(id * c + ie * f)];
+        out.iter().all(|v| v.is_finite()).then_some(Frame {
+            pixel_to_world: out,
+        })
+    }
+
+    /// The composition `outer ∘ self` (first `self`, then `outer`).
+    pub fn then(&self, outer: &Frame) -> Frame {
+        let [a, b, c, d, e, f] = self.pixel_to_world;
+        let [p, q, r, s, t, u] = outer.pixel_to_world;
+        Frame {
+            pixel_to_world: [
+                p * a + q * d,
+                p * b + q * e,
+                p * c + q * f + r,
+                s * a + t * d,
+                s * b + t * e,
+                s * c + t * f + u,
+            ],
+        }
+    }
+}
+
+/// An orthographic view of 3-D data.
+///
+/// Each view has a right-handed orthonormal basis `(u, v, w)` with `u × v = w`: `u` points to
+/// the right of the image, `v` up (so image rows run along `−v`), and `w` towards the viewer
+/// (the data is seen looking along `−w`).
+///
+/// | view | `u` | `v` | `w` |
+/// |---|---|---|---|
+/// | `Xy` | +x | +y | +z |
+/// | `Xz` | +x | +z | −y |
+/// | `Yz` | +y | +z | +x |
+/// | `Direction(d)` | `v × w` | reference up made orthogonal to `w` | `d / |d|` |
+///
+/// For a direction, the reference up is +z, or +y when `d` is within 0.1° of the z axis. This
+/// basis is continuous in `d` away from the z axis and agrees with the principal views:
+/// `Direction([0,0,1])` = `Xy`, `Direction([1,0,0])` = `Yz`, `Direction([0,-1,0])` = `Xz`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum View {
+    /// Onto the x-y plane (looking along −z). For ModelNet40 point clouds (y up) this is the
+    /// front view.
+    Xy,
+    /// Onto the x-z plane (looking along +y). For ModelNet40 meshes (z up) this is the front
+    /// view.
+    Xz,
+    /// Onto the y-z plane (looking along −x).
+    Yz,
+    /// Looking along `−d` (the viewer sits at `+d`); `d` need not be normalised.
+    Direction([f64; 3]),
+}
+
+impl View {
+    /// The three principal views, `all` on the command line.
+    pub const PRINCIPAL: [View; 3] = [View::Xy, View::Xz, View::Yz];
+
+    /// Parses a view list: `xy`, `xz`, `yz` (also `yx`, `zx`, `zy`), `all` (the three principal
+    /// views), a direction `dx,dy,dz` such as `1,1,1`, or several of these separated by `;`
+    /// (e.g. `xy;1,1,1`).
+    ///
+    /// ```
+    /// use neusoga_pipeline::observe::View;
+    /// assert_eq!(View::parse("all").unwrap().len(), 3);
+    /// assert_eq!(View::parse("1,1,1").unwrap(), vec![View::Direction([1.0, 1.0, 1.0])]);
+    /// assert!(View::parse("0,0,0").is_err());
+    /// ```
+    pub fn parse(s: &str) -> Result<Vec<View>, ObserveError> {
+        let mut out = Vec::new();
+        for part in s.split(';') {
+            let p = part.trim().to_ascii_lowercase();
+            match p.as_str() {
+                "all" => out.extend_from_slice(&View::PRINCIPAL),
+                "xy" | "yx" => out.push(View::Xy),
+                "xz" | "zx" => out.push(View::Xz),
+                "yz" | "zy" => out.push(View::Yz),
+                _ => {
+                    let comps: Vec<&str> = p.split(',').map(str::trim).collect();
+                    let nums: Option<Vec<f64>> =
+                        comps.iter().map(|c| c.parse::<f64>().ok()).collect();
+                    match nums {
+                        Some(n) if n.len() == 3 => {
+                            let v = View::Direction([n[0], n[1], n[2]]);
+                            v.basis()?;
+                            out.push(v);
+                        }
+                        _ => {
+                            return Err(ObserveError::InvalidOption {
+                                option: "view".into(),
+                                message: format!(
+                                "expected xy, xz, yz, all or a direction such as 1,1,1, found {}",
+                                super::error::quote(part.trim())
+                            ),
+                            })
+                        }
+                    }
+                }
+            }
+        }
+        Ok(out)
+    }
+
+    /// The view's orthonormal basis `(u, v, w)` (see the type's documentation); an error for a
+    /// zero or non-finite direction.
+    pub fn basis(&self) -> Result<[Vector3<f64>; 3], ObserveError> {
+        let x = Vector3::x();
+        let y = Vector3::y();
+        let z = Vector3::z();
+        Ok(match *self {
+            View::Xy => [x, y, z],
+            View::Xz => [x, z, -y],
+            View::Yz => [y, z, x],
+            View::Direction(d) => {
+                let d = Vector3::new(d[0], d[1], d[2]);
+                let n = d.norm();
+                if !(n.is_finite() && n > 0.0) {
+                    return Err(ObserveError::InvalidOption {
+                        option: "view".into(),
+                        message: format!(
+                            "direction ({}, {}, {}) must be finite and non-zero",
+                            d.x, d.y, d.z
+                        ),
+                    });
+                }
+                let w = d / n;
+                let reference = if w.z.abs() > (0.1f64.to_radians()).cos() {
+                    y
+                } else {
+                    z
+                };
+                let v = (reference - w * reference.dot(&w)).normalize();
+                let u = v.cross(&w);
+                [u, v, w]
+            }
+        })
+    }
+
+    /// A short name for file names and reports: `xy`, `xz`, `yz` or `d1,1,1`.
+    pub fn name(&self) -> String {
+        match self {
+            View::Xy => "xy".into(),
+            View::Xz => "xz".into(),
+            View::Yz => "yz".into(),
+            View::Direction(d) => format!("d{},{},{}", d[0], d[1], d[2]),
+        }
+    }
+}
+
+impl std::fmt::Display for View {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.name())
+    }
+}
