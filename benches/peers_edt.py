@@ -137,9 +137,9 @@ def measure(fn, reps):
     fn()  # warm-up
     wall, cpu = [], []
     for _ in range(reps):
-        t0, c0 = time.perf_counter(), time.thread_time()
+        t0, c0 = time.perf_counter(), time.process_time()
         fn()
-        cpu.append(time.thread_time() - c0)
+        cpu.append(time.process_time() - c0)
         wall.append(time.perf_counter() - t0)
     return statistics.median(wall) * 1e3, statistics.median(cpu) * 1e3
 

@@ -23,9 +23,7 @@
 //! `f64`.
 
 /// `g` values at or above this mean "no background in this column on that side".
-pub(crate) const BIG: u32 = 1 << 31;
-/// Largest number of rows the `u32` sweep handles (taller masks are transposed first).
-pub(crate) const MAX_ROWS: usize = (1 << 30) - 1;
+pub(crate) const BIG: u32 = 1 << 30;
 const NONE: u32 = u32::MAX;
 
 /// Weights and border mode of one transform.
@@ -197,10 +195,71 @@ impl Scratch {
     }
 }
 
+/// An output element that can hold a column distance `g` between the two sweeps (the output
+/// array doubles as the sweep buffer, so no second image-sized buffer is allocated).
+pub(crate) trait GStore: Send + Sync + Copy {
+    /// Largest number of rows for which every `g` (up to `rows + 1`) round-trips exactly.
+    const MAX_ROWS: usize;
+    /// Stores `g`; values `≥ BIG` need only stay `≥ BIG`.
+    fn put(g: u32) -> Self;
+    /// Reads back `g`.
+    fn get(self) -> u32;
+    /// One forward-sweep step: `prev + 1` on foreground, 0 on background.
+    fn step(prev: Self, foreground: bool) -> Self;
+}
+
+impl GStore for f32 {
+    const MAX_ROWS: usize = (1 << 24) - 4;
+    #[inline(always)]
+    fn put(g: u32) -> Self {
+        g as f32
+    }
+    #[inline(always)]
+    fn get(self) -> u32 {
+        self as i32 as u32
+    }
+    #[inline(always)]
+    fn step(prev: Self, foreground: bool) -> Self {
+        (prev + 1.0) * (foreground as u8 as f32)
+    }
+}
+
+impl GStore for f64 {
+    const MAX_ROWS: usize = 1 << 29;
+    #[inline(always)]
+    fn put(g: u32) -> Self {
+        g as f64
+    }
+    #[inline(always)]
+    fn get(self) -> u32 {
+        self as i32 as u32
+    }
+    #[inline(always)]
+    fn step(prev: Self, foreground: bool) -> Self {
+        (prev + 1.0) * (foreground as u8 as f64)
+    }
+}
+
+impl GStore for [u32; 2] {
+    const MAX_ROWS: usize = 1 << 29;
+    #[inline(always)]
+    fn put(g: u32) -> Self {
+        [g, 0]
+    }
+    #[inline(always)]
+    fn get(self) -> u32 {
+        self[0]
+    }
+    #[inline(always)]
+    fn step(prev: Self, foreground: bool) -> Self {
+        [prev[0].wrapping_add(1) * (foreground as u32), 0]
+    }
+}
+
 /// Receives one finished row of `g` and writes that row of the output.
 pub(crate) trait RowSink: Sync {
     /// Output element.
-    type Out: Send + Copy;
+    type Out: GStore;
     /// Writes output row `r` from the final column distances `g` of that row; `mask` is the
     /// whole row-major `nr × g.len()` mask.
     fn write_row(
@@ -325,9 +384,9 @@ fn row_pass_in<V: Arith, O: Segments>(
 /// Local forward sweep of one block (`mask` and `g` hold its rows). Returns, per column, the
 /// absolute row of the first background pixel in the block (`NONE` when there is none) if
 /// `track_first`, else an empty vector.
-fn forward_block(
+fn forward_block<T: GStore>(
     mask: &[bool],
-    g: &mut [u32],
+    g: &mut [T],
     nc: usize,
     row0: usize,
     track_first: bool,
@@ -343,13 +402,15 @@ fn forward_block(
         let cur = &mut rest[..nc];
         let mrow = &mask[lr * nc..(lr + 1) * nc];
         if lr == 0 {
+            let big = T::put(BIG + 1);
+            let zero = T::put(0);
             for (o, &m) in cur.iter_mut().zip(mrow) {
-                *o = (BIG + 1) * (m as u32);
+                *o = if m { big } else { zero };
             }
         } else {
             let prev = &done[(lr - 1) * nc..];
             for ((o, &pv), &m) in cur.iter_mut().zip(prev).zip(mrow) {
-                *o = pv.wrapping_add(1) * (m as u32);
+                *o = T::step(pv, m);
             }
         }
         if track_first {
@@ -377,7 +438,7 @@ pub(crate) fn run<S: RowSink>(
     if nr == 0 || nc == 0 {
         return;
     }
-    debug_assert!(nr <= MAX_ROWS);
+    debug_assert!(nr <= S::Out::MAX_ROWS);
     debug_assert_eq!(mask.len(), nr * nc);
     debug_assert_eq!(out.len(), nr * nc);
     let mut p = *p;
@@ -396,11 +457,12 @@ pub(crate) fn run<S: RowSink>(
     let rpb = nr.div_ceil(blocks);
     let blocks = nr.div_ceil(rpb);
     let chunk = rpb * nc;
-    let mut g = vec![0u32; nr * nc];
+    // The forward sweep writes `g` into the output itself.
+    let g = out;
 
     // Phase 1: local forward sweeps.
     let firsts: Vec<Vec<u32>> = {
-        let f = |(k, (gb, mb)): (usize, (&mut [u32], &[bool]))| {
+        let f = |(k, (gb, mb)): (usize, (&mut [S::Out], &[bool]))| {
             forward_block(mb, gb, nc, k * rpb, k > 0)
         };
         #[cfg(feature = "parallel")]
@@ -452,7 +514,8 @@ pub(crate) fn run<S: RowSink>(
                     .collect(),
             );
             let lastrow = &g[(b - 1) * nc..b * nc];
-            for (l, &gv) in last.iter_mut().zip(lastrow) {
+            for (l, gv) in last.iter_mut().zip(lastrow) {
+                let gv = gv.get();
                 if gv < BIG {
                     *l = (b - 1) as i64 - gv as i64;
                 }
@@ -475,47 +538,35 @@ pub(crate) fn run<S: RowSink>(
         }
     }
 
-    // Phase 3: backward sweeps fused with the row envelopes.
-    type Job<'a, T> = (
-        usize,
-        ((&'a [u32], &'a mut [T]), (&'a Vec<u32>, &'a Vec<u32>)),
-    );
-    let finish = |(k, ((gb, ob), (up, down))): Job<'_, S::Out>| {
-        let rows = gb.len() / nc;
+    // Phase 3: backward sweeps fused with the row envelopes; each output row is read as `g`
+    // and then overwritten with the result (the rows above still hold their `g`).
+    type Job<'a, T> = (usize, (&'a mut [T], (&'a Vec<u32>, &'a Vec<u32>)));
+    let finish = |(k, (ob, (up, down))): Job<'_, S::Out>| {
+        let rows = ob.len() / nc;
         let a = k * rpb;
         let mut next = down.clone();
         let mut sc = Scratch::new(nc, p.mode);
         for lr in (0..rows).rev() {
             let off = (lr + 1) as u32;
-            let grow = &gb[lr * nc..(lr + 1) * nc];
-            for ((nx, &gl), &u) in next.iter_mut().zip(grow).zip(up.iter()) {
-                *nx = gl.min(u.wrapping_add(off)).min(nx.wrapping_add(1));
+            let orow = &mut ob[lr * nc..(lr + 1) * nc];
+            for ((nx, gl), &u) in next.iter_mut().zip(orow.iter()).zip(up.iter()) {
+                *nx = gl.get().min(u.wrapping_add(off)).min(nx.wrapping_add(1));
             }
-            sink.write_row(
-                mask,
-                nr,
-                a + lr,
-                &next,
-                &mut ob[lr * nc..(lr + 1) * nc],
-                p,
-                &mut sc,
-            );
+            sink.write_row(mask, nr, a + lr, &next, orow, p, &mut sc);
         }
     };
     #[cfg(feature = "parallel")]
     {
         if blocks > 1 {
             use rayon::prelude::*;
-            g.par_chunks(chunk)
-                .zip(out.par_chunks_mut(chunk))
+            g.par_chunks_mut(chunk)
                 .zip(ups.par_iter().zip(downs.par_iter()))
                 .enumerate()
                 .for_each(finish);
             return;
         }
     }
-    g.chunks(chunk)
-        .zip(out.chunks_mut(chunk))
+    g.chunks_mut(chunk)
         .zip(ups.iter().zip(downs.iter()))
         .enumerate()
         .for_each(finish);

@@ -159,7 +159,7 @@ fn drive<S: core::RowSink>(
         fill,
         sink,
         transpose_out,
-        core::MAX_ROWS,
+        <S::Out as core::GStore>::MAX_ROWS,
         None,
     )
 }
