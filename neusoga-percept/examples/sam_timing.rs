@@ -6,15 +6,24 @@
 #[cfg(feature = "sam")]
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     use ndarray::Array2;
-    use neusoga_percept::{Prompt, SamSegmenter, SamOptions, Scene, Segmenter};
+    use neusoga_percept::{Prompt, SamOptions, SamSegmenter, Scene, Segmenter};
     use std::time::Instant;
 
-    let runs: usize = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(3);
+    let runs: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(3);
     let mut sam = SamSegmenter::from_env(SamOptions::default())?;
     // Ten discs of radius 18 in a 500×200 observation, one core each.
     let (h, w) = (200usize, 500usize);
     let cores: Vec<Prompt> = (0..10)
-        .map(|k| Prompt::new(25.0 + 50.0 * k as f64, if k % 2 == 0 { 60.0 } else { 140.0 }, 18.0))
+        .map(|k| {
+            Prompt::new(
+                25.0 + 50.0 * k as f64,
+                if k % 2 == 0 { 60.0 } else { 140.0 },
+                18.0,
+            )
+        })
         .collect();
     let mask = Array2::from_shape_fn((h, w), |(r, c)| {
         cores.iter().any(|p| {
@@ -51,9 +60,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     let (e, d, s) = (median(enc), median(dec), median(seg));
     println!("encoder (1024² input)        median {:.3} s over {runs}", e);
-    println!("decoder (one core)           median {:.3} s over {}", d, runs.max(1) * 3);
+    println!(
+        "decoder (one core)           median {:.3} s over {}",
+        d,
+        runs.max(1) * 3
+    );
     println!("segment, 10 cores, 1 encoder median {:.3} s over {runs}", s);
-    println!("goal: < encoder + 10 × decoder = {:.3} s -> {}", e + 10.0 * d, if s < e + 10.0 * d { "met" } else { "NOT met" });
+    println!(
+        "goal: < encoder + 10 × decoder = {:.3} s -> {}",
+        e + 10.0 * d,
+        if s < e + 10.0 * d { "met" } else { "NOT met" }
+    );
     Ok(())
 }
 
