@@ -22,7 +22,10 @@ fn blob(n: usize) -> Vec<Point2<f64>> {
     (0..n)
         .map(|i| {
             let t = i as f64 / n as f64 * std::f64::consts::TAU;
-            let r = 0.62 + 0.18 * (3.0 * t).sin() + 0.08 * (5.0 * t + 1.0).cos() + 0.04 * (11.0 * t).sin();
+            let r = 0.62
+                + 0.18 * (3.0 * t).sin()
+                + 0.08 * (5.0 * t + 1.0).cos()
+                + 0.04 * (11.0 * t).sin();
             Point2::new(r * t.cos(), r * t.sin())
         })
         .collect()
@@ -32,6 +35,17 @@ fn blob(n: usize) -> Vec<Point2<f64>> {
 fn grid(n: usize) -> Grid {
     let d = 2.0 / n as f64;
     Grid::new(-1.0 + 0.5 * d, -1.0 + 0.5 * d, d, d, n, n)
+}
+
+/// Process CPU time (user + system, all threads) from `/proc/self/stat`, in seconds; `None`
+/// where unavailable. Used to report a load-independent cost next to criterion's wall times,
+/// because the development box is shared.
+fn cpu_seconds() -> Option<f64> {
+    let s = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let rest = &s[s.rfind(')')? + 2..];
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let ticks: f64 = f.get(11)?.parse::<f64>().ok()? + f.get(12)?.parse::<f64>().ok()?;
+    Some(ticks / 100.0)
 }
 
 fn threads() -> String {
@@ -52,6 +66,21 @@ fn raster(c: &mut Criterion) {
                 st.edges_per_pixel(),
                 st.row_carries
             );
+            if let Some(c0) = cpu_seconds() {
+                let t0 = std::time::Instant::now();
+                let reps = if n == 1024 { 20 } else { 60 };
+                for _ in 0..reps {
+                    black_box(spline.sample(&gr).unwrap());
+                }
+                let wall = t0.elapsed().as_secs_f64() / reps as f64;
+                if let Some(c1) = cpu_seconds() {
+                    eprintln!(
+                        "d={d} {n}² threads={th}: CPU {:.1} ms per call, wall {:.1} ms per call ({reps} calls)",
+                        (c1 - c0) / reps as f64 * 1e3,
+                        wall * 1e3
+                    );
+                }
+            }
             g.bench_with_input(
                 BenchmarkId::new(format!("d{d}_threads{th}"), format!("{n}x{n}")),
                 &gr,
