@@ -78,6 +78,10 @@ pub struct RingReport {
     /// `source` is [`CurveSource::Traced`]) from the control segment that replaces them: the error
     /// bound of the abstraction with respect to the fine contour.
     pub max_deviation: f64,
+    /// Upper bound of the largest distance, px, from the traced contour's points (the mid-points
+    /// of the boundary pixel edges) to the control polygon: the error with respect to the pixel
+    /// boundary itself (which is within `1/(2√2)` px of the traced contour).
+    pub max_deviation_contour: f64,
     /// Which curve was simplified.
     pub source: CurveSource,
     /// Shoelace area of the output ring, px² (positive outer, negative hole).
@@ -289,6 +293,7 @@ pub fn abstract_mask(
             samples: fusions[k].hybrid.len(),
             control_vertices: ring.len(),
             max_deviation: cu.max_deviation(),
+            max_deviation_contour: contour_deviation(cu, &c.points),
             source,
             area: crate::signed_area(&ring),
             contour_area: c.signed_area,
@@ -304,4 +309,26 @@ pub fn abstract_mask(
         fused,
         fusions,
     })
+}
+
+/// [`RingReport::max_deviation_contour`]: maps every traced point to its arc-length position on
+/// the resampled ring (samples start at the first traced point at equal steps).
+fn contour_deviation(cu: &Curve, traced: &[Point2<f64>]) -> f64 {
+    let n = cu.base().len();
+    if cu.level == 2 {
+        let pos: Vec<f64> = (0..traced.len()).map(|j| j as f64).collect();
+        return cu.deviation_of(traced, &pos);
+    }
+    let len = crate::ring_length(traced, true);
+    if len <= 0.0 || n == 0 {
+        return 0.0;
+    }
+    let step = len / n as f64;
+    let mut s = 0.0;
+    let mut pos = Vec::with_capacity(traced.len());
+    for j in 0..traced.len() {
+        pos.push((s / step).min(n as f64 - 1e-9));
+        s += (traced[(j + 1) % traced.len()] - traced[j]).norm();
+    }
+    cu.deviation_of(traced, &pos)
 }

@@ -31,6 +31,14 @@ pub enum GeomError {
         /// Number of points given.
         len: usize,
     },
+    /// A label is larger than the number of pixels (labels must be `1..=k` for `k` parts).
+    #[error("label {label} is larger than the number of pixels {pixels}; use labels 1..=k")]
+    LabelOutOfRange {
+        /// The largest label found.
+        label: u32,
+        /// Number of pixels of the label image.
+        pixels: usize,
+    },
     /// An option is out of range.
     #[error("option `{name}` = {value} is out of range: {expected}")]
     InvalidOption {

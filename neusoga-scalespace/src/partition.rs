@@ -332,6 +332,8 @@ pub struct PartitionGeometry {
 /// opposite edges: area-spline fields add up exactly. At junctions a ring takes the tightest turn,
 /// so a ring that meets itself at a junction is split there into rings that touch at one vertex.
 ///
+/// Errors: out-of-range options, a label larger than the number of pixels.
+///
 /// Closed loops shorter than `min_ring_length` or smaller than `min_ring_area` are dropped from
 /// both sides (the surrounding part absorbs the area, so the sum stays exact).
 pub fn abstract_partition(
@@ -339,6 +341,12 @@ pub fn abstract_partition(
     opts: &GeometryOptions,
 ) -> Result<PartitionGeometry, GeomError> {
     opts.validate()?;
+    let pixels = labels.len();
+    if let Some(&label) = labels.iter().max() {
+        if label as usize > pixels {
+            return Err(GeomError::LabelOutOfRange { label, pixels });
+        }
+    }
     let network = trace_partition(labels);
     let n = network.arcs.len();
     let mut dropped = vec![false; n];

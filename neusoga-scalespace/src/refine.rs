@@ -83,6 +83,43 @@ impl Curve {
             None => false,
         }
     }
+    /// Upper bound of the largest distance from `pts` to the control polygon, where `pos[j]` is
+    /// the (fractional) base index that `pts[j]` corresponds to: the distance to the nearest of
+    /// the control segment spanning `pos[j]` and its two neighbours.
+    pub fn deviation_of(&self, pts: &[Point2<f64>], pos: &[f64]) -> f64 {
+        let b = self.base();
+        let n = b.len();
+        let kept = self.kept();
+        let m = kept.len();
+        if m < 2 || n == 0 {
+            return 0.0;
+        }
+        let spans = if self.closed { m } else { m - 1 };
+        let seg = |s: usize| {
+            let s = s % spans;
+            let lo = kept[s];
+            let hi = if s + 1 < m { kept[s + 1] } else { kept[0] };
+            (b[lo], b[hi])
+        };
+        let mut worst = 0.0f64;
+        for (p, &t) in pts.iter().zip(pos) {
+            let i = (t.floor().max(0.0) as usize).min(n - 1);
+            // span s with kept[s] <= i < kept[s + 1] (wrapping before kept[0])
+            let s = match kept.binary_search(&i) {
+                Ok(s) => s,
+                Err(0) => spans - 1,
+                Err(s) => s - 1,
+            };
+            let mut best = f64::INFINITY;
+            for ds in [spans - 1, 0, 1] {
+                let (a, c) = seg(s + ds);
+                best = best.min(segment_distance_sq(*p, a, c));
+            }
+            worst = worst.max(best);
+        }
+        worst.sqrt()
+    }
+
     /// Maximum distance of the reference samples to the control segment spanning them.
     pub fn max_deviation(&self) -> f64 {
         let reference = &self.candidates[self.reference[self.level]];

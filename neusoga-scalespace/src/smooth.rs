@@ -203,22 +203,53 @@ impl Spectrum {
     /// Periodic convolution with the folded Gaussian of `sigma` samples.
     pub(crate) fn convolve(&self, sigma: f64) -> Vec<Complex64> {
         let n = self.data.len();
-        let mut k: Vec<Complex64> = folded_kernel(sigma, n)
-            .into_iter()
-            .map(|v| Complex64::new(v, 0.0))
-            .collect();
-        let (fwd, _) = plans(n);
-        fwd.process(&mut k);
+        let k: Vec<f64> = if sigma >= 0.5 {
+            gaussian_spectrum(sigma, n)
+        } else {
+            let mut k: Vec<Complex64> = folded_kernel(sigma, n)
+                .into_iter()
+                .map(|v| Complex64::new(v, 0.0))
+                .collect();
+            let (fwd, _) = plans(n);
+            fwd.process(&mut k);
+            k.into_iter().map(|c| c.re).collect()
+        };
         let scale = 1.0 / n as f64;
         let mut out: Vec<Complex64> = self
             .data
             .iter()
             .zip(&k)
-            .map(|(a, b)| a * b.re * scale)
+            .map(|(a, b)| a * (b * scale))
             .collect();
         self.inverse.process(&mut out);
         out
     }
+}
+
+/// DFT of the periodically wrapped, normalised sampled Gaussian, in closed form by Poisson
+/// summation: `H[j] = Σ_m exp(−2π²σ²(j/n − m)²) / Σ_m exp(−2π²σ²m²)`. It differs from the DFT of
+/// the kernel truncated at `8σ` by less than `e^{-32}` (relative), i.e. the same convolution as
+/// the direct sum to round-off.
+fn gaussian_spectrum(sigma: f64, n: usize) -> Vec<f64> {
+    let c = 2.0 * std::f64::consts::PI * std::f64::consts::PI * sigma * sigma;
+    let mmax = (40.0 / c).sqrt().ceil() as i64 + 1;
+    let norm: f64 = (-mmax..=mmax).map(|m| (-c * (m * m) as f64).exp()).sum();
+    (0..n)
+        .map(|j| {
+            let f = j as f64 / n as f64;
+            let s: f64 = (-mmax..=mmax + 1)
+                .map(|m| {
+                    let e = c * (f - m as f64).powi(2);
+                    if e > 45.0 {
+                        0.0
+                    } else {
+                        (-e).exp()
+                    }
+                })
+                .sum();
+            s / norm
+        })
+        .collect()
 }
 
 /// Periodic Gaussian convolution, choosing the direct sum or the FFT by kernel size.

@@ -183,6 +183,15 @@ fn empty_labels() {
     )
     .unwrap();
     assert!(g.parts.is_empty() && g.union.is_empty());
+    let mut l = Array2::<u32>::zeros((2, 2));
+    l[[0, 0]] = 5;
+    assert!(matches!(
+        abstract_partition(l.view(), &GeometryOptions::default()),
+        Err(neusoga_scalespace::GeomError::LabelOutOfRange {
+            label: 5,
+            pixels: 4
+        })
+    ));
 }
 
 fn labels_strategy() -> impl Strategy<Value = Array2<u32>> {
