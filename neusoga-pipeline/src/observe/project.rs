@@ -407,6 +407,67 @@ pub struct SplatRadii {
     pub splat: f64,
     /// Radius of the morphological closing.
     pub closing: f64,
+    /// Enclosed holes whose inscribed radius (largest EDT inside) is at most this are filled.
+    pub hole: f64,
+}
+
+/// Fills every background component (4-connected) that does not touch the image border and
+/// whose inscribed radius — the largest distance from one of its pixel centres to the nearest
+/// foreground pixel centre, by the exact EDT — is at most `max_radius` pixels. Returns the
+/// number of holes filled.
+pub fn fill_small_holes(mask: &mut Array2<bool>, max_radius: f64) -> usize {
+    if max_radius <= 0.0 {
+        return 0;
+    }
+    let (h, w) = mask.dim();
+    let background = mask.mapv(|v| !v);
+    let depth = neusoga_edt::distance_transform(background.view());
+    let mut seen = Array2::from_elem((h, w), false);
+    let mut stack = Vec::new();
+    let mut comp = Vec::new();
+    let mut filled = 0;
+    for r0 in 0..h {
+        for c0 in 0..w {
+            if mask[(r0, c0)] || seen[(r0, c0)] {
+                continue;
+            }
+            seen[(r0, c0)] = true;
+            stack.push((r0, c0));
+            comp.clear();
+            let mut border = false;
+            let mut deepest = 0.0f32;
+            while let Some((r, c)) = stack.pop() {
+                comp.push((r, c));
+                deepest = deepest.max(depth[(r, c)]);
+                border |= r == 0 || c == 0 || r + 1 == h || c + 1 == w;
+                let mut visit = |rr: usize, cc: usize| {
+                    if !mask[(rr, cc)] && !seen[(rr, cc)] {
+                        seen[(rr, cc)] = true;
+                        stack.push((rr, cc));
+                    }
+                };
+                if r > 0 {
+                    visit(r - 1, c);
+                }
+                if r + 1 < h {
+                    visit(r + 1, c);
+                }
+                if c > 0 {
+                    visit(r, c - 1);
+                }
+                if c + 1 < w {
+                    visit(r, c + 1);
+                }
+            }
+            if !border && f64::from(deepest) <= max_radius {
+                for &(r, c) in &comp {
+                    mask[(r, c)] = true;
+                }
+                filled += 1;
+            }
+        }
+    }
+    filled
 }
 
 /// Morphological closing with a Euclidean disc of radius `radius` pixels, on the exact EDT:
@@ -465,7 +526,8 @@ pub fn project_points_with_radii(
             }
         }
     }
-    let mask = dilate_erode(seeds.view(), radii.splat + radii.closing, radii.closing);
+    let mut mask = dilate_erode(seeds.view(), radii.splat + radii.closing, radii.closing);
+    fill_small_holes(&mut mask, radii.hole);
     Ok((
         Observation {
             mask,
@@ -488,6 +550,7 @@ fn splat_radii(
     for (name, v) in [
         ("points.splat_radius", po.splat_radius),
         ("points.closing_radius", po.closing_radius),
+        ("points.hole_radius", po.hole_radius),
     ] {
         if let Some(v) = v {
             if !(v.is_finite() && v >= 0.0) {
@@ -518,9 +581,13 @@ fn splat_radii(
     let splat = po
         .splat_radius
         .unwrap_or((po.splat_factor * spacing).clamp(0.0, max_r));
+    let hole = po
+        .hole_radius
+        .unwrap_or((po.hole_factor * spacing).clamp(0.0, max_r));
     Ok(SplatRadii {
         spacing,
         splat,
         closing,
+        hole,
     })
 }
