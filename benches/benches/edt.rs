@@ -73,20 +73,28 @@ fn cpu_time_table() {
     let clock = if thread_cpu_seconds().is_some() { "thread CPU" } else { "wall" };
     println!("size  kind             serial {clock} ms (median / min)  Mpx/s   parallel wall ms (median)");
     for n in sizes {
-        let reps = if n <= 1024 { 21 } else { 7 };
+        let reps = if n <= 1024 { 15 } else { 7 };
         for (name, make) in kinds {
             let mask = make(n, n, 2024);
             let serial = EdtOptions::default().with_parallel(false);
             let parallel = EdtOptions::default();
+            // Batches of `inner` runs per sample, so that a sample lasts ≥ ~50 ms and the clock's
+            // granularity (one scheduler tick on some kernels) does not matter.
+            let t0 = std::time::Instant::now();
             let _ = black_box(distance_transform_with(mask.view(), &serial));
+            let once = t0.elapsed().as_secs_f64();
+            let inner = ((0.05 / once.max(1e-6)).ceil() as usize).clamp(1, 1000);
             let mut ser: Vec<f64> = (0..reps)
                 .map(|_| {
                     let (c0, t0) = (thread_cpu_seconds(), std::time::Instant::now());
-                    let _ = black_box(distance_transform_with(black_box(mask.view()), &serial));
-                    match (c0, thread_cpu_seconds()) {
+                    for _ in 0..inner {
+                        let _ = black_box(distance_transform_with(black_box(mask.view()), &serial));
+                    }
+                    let total = match (c0, thread_cpu_seconds()) {
                         (Some(a), Some(b)) => (b - a) * 1e3,
                         _ => t0.elapsed().as_secs_f64() * 1e3,
-                    }
+                    };
+                    total / inner as f64
                 })
                 .collect();
             let mut par: Vec<f64> = (0..reps)
