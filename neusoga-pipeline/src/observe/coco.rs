@@ -797,8 +797,7 @@ pub(crate) fn load_coco(
         }
         CocoSelection::Category { .. } => Box::new(|_| true),
     };
-    let mut keep = keep;
-    let file = CocoFile::open_filtered(path, |k| keep(k))?;
+    let file = CocoFile::open_filtered(path, keep)?;
     let src = path.display().to_string();
     let mut groups: Vec<(String, Vec<&CocoAnnotation>)> = Vec::new();
     let mut largest = false;
