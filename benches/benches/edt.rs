@@ -70,7 +70,11 @@ fn cpu_time_table() {
         ("thin", masks::thin),
         ("thin_complement", masks::thin_complement),
     ];
-    let clock = if thread_cpu_seconds().is_some() { "thread CPU" } else { "wall" };
+    let clock = if thread_cpu_seconds().is_some() {
+        "thread CPU"
+    } else {
+        "wall"
+    };
     println!("size  kind             serial {clock} ms (median / min)  Mpx/s   parallel wall ms (median)");
     for n in sizes {
         let reps = if n <= 1024 { 15 } else { 7 };

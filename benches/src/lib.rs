@@ -135,7 +135,10 @@ pub mod masks {
             let ang = rng.range(0.0, std::f64::consts::TAU);
             let len = rng.range(s / 16.0, s / 4.0).max(2.0);
             let steps = (len * 2.0).ceil() as usize;
-            let (dy, dx) = (ang.sin() * len / steps as f64, ang.cos() * len / steps as f64);
+            let (dy, dx) = (
+                ang.sin() * len / steps as f64,
+                ang.cos() * len / steps as f64,
+            );
             for k in 0..=steps {
                 let y = y0 + dy * k as f64;
                 let x = x0 + dx * k as f64;

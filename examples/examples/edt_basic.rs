@@ -20,7 +20,12 @@ fn main() -> Result<(), EdtError> {
 
     println!("mask (# = foreground):");
     for row in mask.rows() {
-        println!("  {}", row.iter().map(|&v| if v { '#' } else { '.' }).collect::<String>());
+        println!(
+            "  {}",
+            row.iter()
+                .map(|&v| if v { '#' } else { '.' })
+                .collect::<String>()
+        );
     }
 
     let d = distance_transform(mask.view());
@@ -44,9 +49,14 @@ fn main() -> Result<(), EdtError> {
     println!("  {:?}", s.row(4).to_vec());
 
     // Pixels twice as tall as wide, and the outside of the array counted as background.
-    let opts = EdtOptions::default().with_spacing(2.0, 1.0).with_outside_is_background(true);
+    let opts = EdtOptions::default()
+        .with_spacing(2.0, 1.0)
+        .with_outside_is_background(true);
     let da = distance_transform_with(mask.view(), &opts)?;
-    println!("with spacing (2, 1) and outside = background, row 4: {:?}", da.row(4).to_vec());
+    println!(
+        "with spacing (2, 1) and outside = background, row 4: {:?}",
+        da.row(4).to_vec()
+    );
 
     // Invalid options are errors, not panics.
     let bad = EdtOptions::default().with_spacing(0.0, 1.0);
