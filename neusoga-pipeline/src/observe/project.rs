@@ -306,7 +306,8 @@ pub fn project_mesh(
 
 /// Nearest-neighbour distances of a sample of `points` (at most `max_queries`, evenly strided)
 /// to the whole set, with a uniform grid. Coincident duplicates are skipped (distance 0 is not a
-/// spacing).
+/// spacing); the search stops 16 grid rings out, so a far outlier gets the nearest point found
+/// within that range, or none.
 pub fn nearest_neighbor_distances(points: &[Point3<f64>], max_queries: usize) -> Vec<f64> {
     let n = points.len();
     if n < 2 {
@@ -347,7 +348,8 @@ pub fn nearest_neighbor_distances(points: &[Point3<f64>], max_queries: usize) ->
         fill[l] += 1;
     }
     let stride = n.div_ceil(max_queries.max(1)).max(1);
-    let max_ring = dims.iter().copied().max().unwrap_or(1);
+    // Isolated outliers stop the search after 16 rings (they say nothing about the spacing).
+    let max_ring = dims.iter().copied().max().unwrap_or(1).min(16);
     let mut out = Vec::with_capacity(n / stride + 1);
     for qi in (0..n).step_by(stride) {
         let q = &points[qi];
