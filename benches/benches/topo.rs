@@ -10,9 +10,44 @@ use std::time::Duration;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use neusoga_benches::masks;
 use neusoga_topo::{
-    betti_numbers, cores, extract_with, label, local_maxima, medial_axis, Connectivity,
-    MedialOptions, TopologyOptions,
+    betti_numbers, cores, cores_with_labels, extract_with, label, local_maxima, medial_axis,
+    Connectivity, MedialOptions, TopologyOptions,
 };
+
+/// Baseline with OpenCV's algorithm (`dilate` 3×3 + `compare` + `argwhere`), written plainly:
+/// separable 3×3 maximum into a full raster, then the pixels equal to it and > 0. No plateau
+/// handling, no suppression.
+fn dilate_compare(e: &ndarray::Array2<f32>) -> Vec<[usize; 2]> {
+    let (rows, cols) = e.dim();
+    let src = e.as_slice().expect("standard layout");
+    let mut h = vec![0f32; rows * cols];
+    for r in 0..rows {
+        let s = &src[r * cols..(r + 1) * cols];
+        let o = &mut h[r * cols..(r + 1) * cols];
+        for c in 0..cols {
+            let a = if c > 0 { s[c - 1] } else { f32::MIN };
+            let b = if c + 1 < cols { s[c + 1] } else { f32::MIN };
+            o[c] = a.max(s[c]).max(b);
+        }
+    }
+    let mut out = Vec::new();
+    for r in 0..rows {
+        for c in 0..cols {
+            let mut m = h[r * cols + c];
+            if r > 0 {
+                m = m.max(h[(r - 1) * cols + c]);
+            }
+            if r + 1 < rows {
+                m = m.max(h[(r + 1) * cols + c]);
+            }
+            let v = src[r * cols + c];
+            if v > 0.0 && v == m {
+                out.push([r, c]);
+            }
+        }
+    }
+    out
+}
 
 fn bench(c: &mut Criterion) {
     type Gen = fn(usize, usize, u64) -> ndarray::Array2<bool>;
@@ -41,9 +76,22 @@ fn bench(c: &mut Criterion) {
             g.bench_with_input(BenchmarkId::new("label", name), &m, |b, m| {
                 b.iter(|| black_box(label(m.view(), Connectivity::Eight)))
             });
+            g.bench_with_input(
+                BenchmarkId::new("dilate_compare_baseline", name),
+                &edt,
+                |b, e| b.iter(|| black_box(dilate_compare(e))),
+            );
             g.bench_with_input(BenchmarkId::new("local_maxima", name), &edt, |b, e| {
                 b.iter(|| black_box(local_maxima(e.view(), 0.0)))
             });
+            let lab = label(m.view(), Connectivity::Eight);
+            g.bench_with_input(
+                BenchmarkId::new("cores_given_labels", name),
+                &(&m, &edt),
+                |b, (m, e)| {
+                    b.iter(|| black_box(cores_with_labels(m.view(), e.view(), &lab, &opts)))
+                },
+            );
             g.bench_with_input(BenchmarkId::new("cores", name), &(&m, &edt), |b, (m, e)| {
                 b.iter(|| black_box(cores(m.view(), e.view(), &opts).map(|c| c.0.len())))
             });

@@ -75,11 +75,11 @@ pub fn local_maxima(values: ArrayView2<f32>, min_value: f32) -> Vec<Peak> {
     }
     for r in 0..rows {
         let cur = row(r);
-        for c in 0..cols {
-            let v = cur[c];
-            let m = hu[c].max(hc[c]).max(hd[c]);
-            // `v >= m` is false for NaN; f32::max ignores NaN neighbours.
-            if !(v >= m && v > 0.0 && v >= thr) {
+        let it = cur.iter().zip(&hc).zip(hu.iter().zip(&hd)).enumerate();
+        for (c, ((&v, &h), (&u, &d))) in it {
+            // Most pixels fail the first test (not a maximum of their row triple). The tests are
+            // false for NaN; f32::max ignores NaN neighbours.
+            if !(v >= h) || !(v > 0.0 && v >= thr) || v < u || v < d {
                 continue;
             }
             if has_equal_neighbour(data, rows, cols, r, c, v) {
@@ -115,8 +115,8 @@ fn hmax3(row: &[f32], out: &mut [f32]) {
         return;
     }
     out[0] = row[0].max(row[1]);
-    for c in 1..n - 1 {
-        out[c] = row[c - 1].max(row[c]).max(row[c + 1]);
+    for (o, w) in out[1..n - 1].iter_mut().zip(row.windows(3)) {
+        *o = w[0].max(w[1]).max(w[2]);
     }
     out[n - 1] = row[n - 2].max(row[n - 1]);
 }

@@ -271,6 +271,29 @@ pub fn cores(
     Ok((cores, lab))
 }
 
+/// Structural cores given a labelling of `mask` computed beforehand with [`label`] under
+/// `options.connectivity` (to reuse one labelling for several stages).
+pub fn cores_with_labels(
+    mask: ArrayView2<bool>,
+    edt: ArrayView2<f32>,
+    labelling: &Labelling,
+    options: &TopologyOptions,
+) -> Result<Vec<Core>, TopoError> {
+    options.validate()?;
+    check_shapes(mask, edt)?;
+    if labelling.labels.dim() != mask.dim() {
+        let (mask_rows, mask_cols) = mask.dim();
+        let (edt_rows, edt_cols) = labelling.labels.dim();
+        return Err(TopoError::ShapeMismatch {
+            mask_rows,
+            mask_cols,
+            edt_rows,
+            edt_cols,
+        });
+    }
+    Ok(cores_with(mask, edt, labelling, options))
+}
+
 fn check_shapes(mask: ArrayView2<bool>, edt: ArrayView2<f32>) -> Result<(), TopoError> {
     check_nonempty(mask)?;
     if mask.dim() != edt.dim() {
@@ -295,33 +318,28 @@ fn cores_with(
     if lab.components.is_empty() {
         return Vec::new();
     }
+    // The largest radius is itself a local maximum: find all maxima once (no pre-pass for the
+    // maximum), the relative threshold is applied in the selection.
+    let largest = |p: &[Peak]| {
+        p.iter()
+            .fold(0.0f32, |a, q| if q.value > a { q.value } else { a })
+    };
+    let mut peaks = local_maxima(edt, 0.0);
     // A mask without background has an infinite EDT (SciPy semantics): measure the discs to the
     // outside of the image instead, so that radii stay finite.
     let replaced;
-    let edt = if edt.iter().any(|v| v.is_infinite()) {
+    let mut edt = edt;
+    if largest(&peaks).is_infinite() {
         let opts = neusoga_edt::EdtOptions {
             outside_is_background: true,
             ..neusoga_edt::EdtOptions::default()
         };
-        match neusoga_edt::distance_transform_with(mask, &opts) {
-            Ok(d) => {
-                replaced = d;
-                replaced.view()
-            }
-            Err(_) => edt,
-        }
-    } else {
-        edt
-    };
-    // Largest radius over the foreground (NaN ignored).
-    let mut largest = 0.0f32;
-    for (&m, &v) in mask.iter().zip(edt.iter()) {
-        if m && v > largest {
-            largest = v;
+        if let Ok(d) = neusoga_edt::distance_transform_with(mask, &opts) {
+            replaced = d;
+            edt = replaced.view();
+            peaks = local_maxima(edt, 0.0);
         }
     }
-    let thr = (options.core_threshold * largest as f64) as f32;
-    let peaks = local_maxima(edt, thr);
     let component_of = |p: [usize; 2]| {
         let k = lab.labels[[p[0], p[1]]];
         (k > 0).then(|| k as usize - 1)

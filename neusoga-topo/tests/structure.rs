@@ -459,3 +459,60 @@ fn medial_axis_of_a_one_pixel_stroke_is_the_stroke() {
     );
     assert_eq!(ax.edges.len(), 1);
 }
+
+#[test]
+fn all_foreground_has_finite_cores_and_empty_axis() {
+    let m = Array2::from_elem((9, 13), true);
+    let opts = TopologyOptions {
+        medial_axis: true,
+        ..TopologyOptions::default()
+    };
+    let t = analyze(m.view(), &opts).unwrap();
+    assert_eq!((t.betti.b0, t.betti.b1), (1, 0));
+    assert_eq!(t.cores.len(), 1);
+    // Measured to the outside of the image: the centre pixel, 5 px from the top and bottom.
+    assert_eq!(t.cores[0].pixel, [4, 6]);
+    assert_eq!(t.cores[0].radius, 5.0);
+    assert!(t.medial_axis.as_ref().unwrap().pixels.is_empty());
+    assert!(t.to_json().unwrap().contains("\"radius\": 5.0"));
+}
+
+#[test]
+fn cores_with_labels_matches_extract() {
+    let m = discs(40, 50, &[(12.0, 12.0, 8.0), (35.0, 25.0, 10.0)]);
+    let d = brute_edt(&m);
+    let opts = TopologyOptions::default();
+    let lab = neusoga_topo::label(m.view(), opts.connectivity);
+    let c = neusoga_topo::cores_with_labels(m.view(), d.view(), &lab, &opts).unwrap();
+    assert_eq!(c, topo(&m, &opts).cores);
+    let (c2, _) = neusoga_topo::cores(m.view(), d.view(), &opts).unwrap();
+    assert_eq!(c, c2);
+    let small = neusoga_topo::label(m.slice(ndarray::s![..10, ..]), opts.connectivity);
+    assert!(neusoga_topo::cores_with_labels(m.view(), d.view(), &small, &opts).is_err());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(60))]
+    #[test]
+    fn medial_axis_is_consistent(m in disc_mask()) {
+        let ax = medial(&m);
+        let set = ax.mask(m.nrows(), m.ncols());
+        for p in &ax.pixels {
+            prop_assert!(m[[p[0], p[1]]], "axis pixel {:?} off the mask", p);
+        }
+        for n in &ax.nodes {
+            prop_assert!(!n.pixels.is_empty());
+            for p in &n.pixels {
+                prop_assert!(set[[p[0], p[1]]]);
+            }
+            prop_assert!(n.pixels.contains(&n.pixel));
+        }
+        for e in &ax.edges {
+            prop_assert!(e.nodes[0] < ax.nodes.len() && e.nodes[1] < ax.nodes.len());
+            prop_assert!(e.length >= 1.0);
+            for p in &e.pixels {
+                prop_assert!(set[[p[0], p[1]]]);
+            }
+        }
+    }
+}
