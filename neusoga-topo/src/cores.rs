@@ -79,7 +79,8 @@ pub fn local_maxima(values: ArrayView2<f32>, min_value: f32) -> Vec<Peak> {
         for (c, ((&v, &h), (&u, &d))) in it {
             // Most pixels fail the first test (not a maximum of their row triple). The tests are
             // false for NaN; f32::max ignores NaN neighbours.
-            if !(v >= h) || !(v > 0.0 && v >= thr) || v < u || v < d {
+            let keep = v >= h && v > 0.0 && v >= thr && v >= u && v >= d;
+            if !keep {
                 continue;
             }
             if has_equal_neighbour(data, rows, cols, r, c, v) {

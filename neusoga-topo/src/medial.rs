@@ -307,9 +307,9 @@ fn thin(g: &mut Grid) {
                 // n: N, NE, E, SE, S, SW, W, NW
                 let (pn, pe, ps, pw) = (n[0], n[2], n[4], n[6]);
                 let ok = if sub == 0 {
-                    !(pn && pe && ps) && !(pe && ps && pw)
+                    !(pe && ps && (pn || pw))
                 } else {
-                    !(pn && pe && pw) && !(pn && ps && pw)
+                    !(pn && pw && (pe || ps))
                 };
                 if ok {
                     del.push(i);

@@ -193,5 +193,5 @@ fn checkerboard_worst_case() {
     let m = Array2::from_shape_fn((20, 21), |(r, c)| (r + c) % 2 == 0);
     check_against_brute(&m, Connectivity::Eight).unwrap();
     check_against_brute(&m, Connectivity::Four).unwrap();
-    assert_eq!(betti(&m, Connectivity::Four).0, (20 * 21 + 1) / 2);
+    assert_eq!(betti(&m, Connectivity::Four).0, 210);
 }
