@@ -83,7 +83,10 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ArtifactError> {
 }
 
 /// Serialise `value` as pretty JSON (trailing newline) and write it atomically.
-pub fn write_json<T: serde::Serialize + ?Sized>(path: &Path, value: &T) -> Result<(), ArtifactError> {
+pub fn write_json<T: serde::Serialize + ?Sized>(
+    path: &Path,
+    value: &T,
+) -> Result<(), ArtifactError> {
     let bytes = to_json_bytes(value, &path.display().to_string())?;
     write_atomic(path, &bytes)
 }
@@ -204,12 +207,13 @@ pub fn parse_npy_header(bytes: &[u8]) -> Result<NpyHeader, ArtifactError> {
     if bytes.len() < data_offset {
         return Err(bad("header is truncated"));
     }
-    if data_offset % 64 != 0 {
+    if !data_offset.is_multiple_of(64) {
         return Err(ArtifactError::Npy(format!(
             "data offset {data_offset} is not a multiple of 64"
         )));
     }
-    let header = std::str::from_utf8(&bytes[10..data_offset]).map_err(|_| bad("header is not ASCII"))?;
+    let header =
+        std::str::from_utf8(&bytes[10..data_offset]).map_err(|_| bad("header is not ASCII"))?;
     if !header.ends_with('\n') {
         return Err(bad("header does not end with a newline"));
     }

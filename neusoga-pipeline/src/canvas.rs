@@ -49,7 +49,11 @@ pub fn palette(i: usize) -> Rgb {
 }
 
 fn lerp_map(anchors: &[Rgb], t: f64) -> Rgb {
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let n = anchors.len() - 1;
     let x = t * n as f64;
     let i = (x.floor() as usize).min(n - 1);
@@ -379,7 +383,12 @@ mod tests {
     #[test]
     fn drawing_primitives_touch_expected_pixels() {
         let mut cv = Canvas::new(20, 10, colors::BLACK);
-        cv.line(Point2::new(1.0, 5.0), Point2::new(19.0, 5.0), colors::WHITE, 1.0);
+        cv.line(
+            Point2::new(1.0, 4.5),
+            Point2::new(19.0, 4.5),
+            colors::WHITE,
+            1.0,
+        );
         assert_eq!(cv.get(10, 4), Some([255, 255, 255]));
         assert_eq!(cv.get(10, 0), Some([0, 0, 0]));
         cv.disc(Point2::new(5.0, 5.0), 3.0, colors::RED, 1.0);

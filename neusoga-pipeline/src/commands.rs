@@ -9,14 +9,14 @@ use rayon::prelude::*;
 
 use crate::artifacts::{self, ArtifactError};
 use crate::cli::{
-    BatchArgs, Cli, Command, CompositionKind, DemoArgs, EvalArgs, ObserveArgs, PipelineArgs, PresetKind, RunArgs,
-    SegmenterKind,
+    BatchArgs, Cli, Command, CompositionKind, DemoArgs, EvalArgs, ObserveArgs, PipelineArgs,
+    PresetKind, RunArgs, SegmenterKind,
 };
 use crate::demo;
-use crate::observe::{self, CocoSelection, Format, Instances, ObserveOptions, Observation, View};
+use crate::observe::{self, CocoSelection, Format, Instances, Observation, ObserveOptions, View};
 use crate::output::{OutputOptions, Report, RunFiles};
-use neusoga_areaspline::Model;
 use crate::pipeline::{Overlap, Pipeline, PipelineError, PipelineOptions, Preset};
+use neusoga_areaspline::Model;
 
 /// A command failure, classified for the exit code.
 #[derive(Debug, thiserror::Error)]
@@ -46,7 +46,10 @@ impl From<ArtifactError> for CliError {
 }
 
 fn one_line(s: impl std::fmt::Display) -> String {
-    s.to_string().split_whitespace().collect::<Vec<_>>().join(" ")
+    s.to_string()
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// Run a parsed command line.
@@ -142,7 +145,9 @@ pub fn build_pipeline(a: &PipelineArgs) -> Result<Pipeline, CliError> {
     let p = Pipeline::new(opts);
     Ok(match a.segmenter {
         SegmenterKind::Identity => p,
-        SegmenterKind::Parts => p.with_segmenter(Box::new(neusoga_percept::PartSegmenter::default())),
+        SegmenterKind::Parts => {
+            p.with_segmenter(Box::new(neusoga_percept::PartSegmenter::default()))
+        }
         SegmenterKind::Sam => p.with_segmenter(sam_segmenter(a)?),
     })
 }
@@ -158,7 +163,8 @@ fn sam_segmenter(a: &PipelineArgs) -> Result<Box<dyn neusoga_percept::Segmenter>
             "--segmenter sam needs --sam-encoder FILE and --sam-decoder FILE (or $NEUSOGA_SAM_ENCODER and $NEUSOGA_SAM_DECODER)".into(),
         ));
     };
-    let s = SamSegmenter::from_files(&enc, &dec, SamOptions::default()).map_err(|e| CliError::BadInput(one_line(e)))?;
+    let s = SamSegmenter::from_files(&enc, &dec, SamOptions::default())
+        .map_err(|e| CliError::BadInput(one_line(e)))?;
     Ok(Box::new(s))
 }
 
@@ -173,14 +179,23 @@ fn sam_segmenter(_a: &PipelineArgs) -> Result<Box<dyn neusoga_percept::Segmenter
 pub fn load(input: &Path, opts: &ObserveOptions) -> Result<Vec<Observation>, CliError> {
     let obs = observe::load(input, opts).map_err(|e| CliError::BadInput(one_line(e)))?;
     if obs.is_empty() {
-        return Err(CliError::BadInput(format!("{}: no observation selected", input.display())));
+        return Err(CliError::BadInput(format!(
+            "{}: no observation selected",
+            input.display()
+        )));
     }
     Ok(obs)
 }
 
 fn sanitize(s: &str) -> String {
     s.chars()
-        .map(|c| if c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.' { c } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' || c == '.' {
+                c
+            } else {
+                '_'
+            }
+        })
         .collect()
 }
 
@@ -195,7 +210,9 @@ fn process(
         let a = pipeline.run(o).map_err(|e| {
             let msg = format!("{} ({}): {}", o.source, o.view, one_line(&e));
             match e {
-                PipelineError::EmptyObservation { .. } | PipelineError::InvalidOption { .. } => CliError::BadInput(msg),
+                PipelineError::EmptyObservation { .. } | PipelineError::InvalidOption { .. } => {
+                    CliError::BadInput(msg)
+                }
                 _ => CliError::Runtime(msg),
             }
         })?;
@@ -260,7 +277,11 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     let done = process(&mut pipeline, &observations, out)?;
     let names = folder_names(&observations);
     for ((_, files), name) in done.iter().zip(&names) {
-        let dir = if done.len() == 1 { a.out.clone() } else { a.out.join(name) };
+        let dir = if done.len() == 1 {
+            a.out.clone()
+        } else {
+            a.out.join(name)
+        };
         files.write(&dir)?;
         if let Some(r) = &files.report {
             println!("{}", summary_line(r));
@@ -271,8 +292,16 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
 
 /// Parse `WxH`.
 pub fn parse_size(s: &str) -> Result<(usize, usize), CliError> {
-    let bad = || CliError::BadInput(format!("invalid --size {s:?}: expected WxH such as 512x512"));
-    let (w, h) = s.to_ascii_lowercase().split_once('x').map(|(a, b)| (a.trim().to_string(), b.trim().to_string())).ok_or_else(bad)?;
+    let bad = || {
+        CliError::BadInput(format!(
+            "invalid --size {s:?}: expected WxH such as 512x512"
+        ))
+    };
+    let (w, h) = s
+        .to_ascii_lowercase()
+        .split_once('x')
+        .map(|(a, b)| (a.trim().to_string(), b.trim().to_string()))
+        .ok_or_else(bad)?;
     let w: usize = w.parse().map_err(|_| bad())?;
     let h: usize = h.parse().map_err(|_| bad())?;
     if w == 0 || h == 0 || w > 16384 || h > 16384 {
@@ -285,11 +314,20 @@ pub fn parse_size(s: &str) -> Result<(usize, usize), CliError> {
 
 /// `neusoga eval`.
 pub fn eval(a: &EvalArgs) -> Result<(), CliError> {
-    let text = std::fs::read_to_string(&a.model)
-        .map_err(|e| CliError::BadInput(format!("cannot read {}: {}", a.model.display(), one_line(e))))?;
-    let model = Model::from_json(&text).map_err(|e| CliError::BadInput(format!("{}: {}", a.model.display(), one_line(e))))?;
+    let text = std::fs::read_to_string(&a.model).map_err(|e| {
+        CliError::BadInput(format!(
+            "cannot read {}: {}",
+            a.model.display(),
+            one_line(e)
+        ))
+    })?;
+    let model = Model::from_json(&text)
+        .map_err(|e| CliError::BadInput(format!("{}: {}", a.model.display(), one_line(e))))?;
     if !(a.scale.is_finite() && a.scale > 0.0) {
-        return Err(CliError::BadInput(format!("invalid --scale {}: expected a finite value > 0", a.scale)));
+        return Err(CliError::BadInput(format!(
+            "invalid --scale {}: expected a finite value > 0",
+            a.scale
+        )));
     }
     let (w, h) = match &a.size {
         Some(s) => parse_size(s)?,
@@ -298,7 +336,11 @@ pub fn eval(a: &EvalArgs) -> Result<(), CliError> {
                 ((im.width as f64 * a.scale).round() as usize).max(1),
                 ((im.height as f64 * a.scale).round() as usize).max(1),
             ),
-            None => return Err(CliError::BadInput("the model has no image size; give --size WxH".into())),
+            None => {
+                return Err(CliError::BadInput(
+                    "the model has no image size; give --size WxH".into(),
+                ))
+            }
         },
     };
     let s = a.scale;
@@ -307,7 +349,11 @@ pub fn eval(a: &EvalArgs) -> Result<(), CliError> {
     let field = model
         .sample(&grid)
         .map_err(|e| CliError::BadInput(format!("{}: {}", a.model.display(), one_line(e))))?;
-    let ext = a.out.extension().map(|e| e.to_string_lossy().to_ascii_lowercase()).unwrap_or_default();
+    let ext = a
+        .out
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase())
+        .unwrap_or_default();
     match ext.as_str() {
         "npy" => artifacts::write_npy(&a.out, &field)?,
         "png" => {
@@ -317,7 +363,13 @@ pub fn eval(a: &EvalArgs) -> Result<(), CliError> {
             });
             let mut buf = std::io::Cursor::new(Vec::new());
             img.write_to(&mut buf, image::ImageFormat::Png)
-                .map_err(|e| CliError::Runtime(format!("cannot encode {}: {}", a.out.display(), one_line(e))))?;
+                .map_err(|e| {
+                    CliError::Runtime(format!(
+                        "cannot encode {}: {}",
+                        a.out.display(),
+                        one_line(e)
+                    ))
+                })?;
             artifacts::write_atomic(&a.out, &buf.into_inner())?;
         }
         _ => {
@@ -330,6 +382,9 @@ pub fn eval(a: &EvalArgs) -> Result<(), CliError> {
     Ok(())
 }
 
+/// A batch job's index and its reports (or its error line).
+type JobResult = (usize, Result<Vec<Report>, String>);
+
 /// One unit of batch work.
 struct Job {
     input: PathBuf,
@@ -341,16 +396,25 @@ pub fn batch(a: &BatchArgs) -> Result<(), CliError> {
     let oopts = observe_options(&a.observe)?;
     // Validate the pipeline options once (and the segmenter availability).
     build_pipeline(&a.pipeline)?;
-    let jobs_n = a.jobs.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
+    let jobs_n = a.jobs.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
     if jobs_n == 0 {
-        return Err(CliError::BadInput("invalid --jobs 0: expected at least 1".into()));
+        return Err(CliError::BadInput(
+            "invalid --jobs 0: expected at least 1".into(),
+        ));
     }
     artifacts::create_dir_all(&a.out)?;
     // One job per (3-D input, view); other inputs are one job each.
     let mut jobs = Vec::new();
     for input in &a.inputs {
         let fmt = oopts.format.or_else(|| Format::from_path(input).ok());
-        let is_3d = matches!(fmt, Some(Format::ModelNetTxt | Format::Xyz | Format::Ply | Format::Off | Format::Obj));
+        let is_3d = matches!(
+            fmt,
+            Some(Format::ModelNetTxt | Format::Xyz | Format::Ply | Format::Off | Format::Obj)
+        );
         if is_3d {
             for v in &oopts.views {
                 jobs.push(Job {
@@ -367,14 +431,16 @@ pub fn batch(a: &BatchArgs) -> Result<(), CliError> {
     }
     let bar = indicatif::ProgressBar::new(jobs.len() as u64);
     bar.set_style(
-        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} [{elapsed_precise}, eta {eta}] {msg}")
-            .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        indicatif::ProgressStyle::with_template(
+            "{bar:40} {pos}/{len} [{elapsed_precise}, eta {eta}] {msg}",
+        )
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs_n)
         .build()
         .map_err(|e| CliError::Runtime(format!("cannot start {jobs_n} threads: {e}")))?;
-    let reports: Mutex<Vec<(usize, Result<Vec<Report>, String>)>> = Mutex::new(Vec::new());
+    let reports: Mutex<Vec<JobResult>> = Mutex::new(Vec::new());
     let out_opts = OutputOptions {
         world: a.pipeline.world,
         reports_only: a.reports_only,
@@ -389,7 +455,12 @@ pub fn batch(a: &BatchArgs) -> Result<(), CliError> {
                 let observations = load(&job.input, &o)?;
                 let mut pipeline = build_pipeline(&a.pipeline)?;
                 let done = process(&mut pipeline, &observations, out_opts)?;
-                let stem = sanitize(&job.input.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default());
+                let stem = sanitize(
+                    &job.input
+                        .file_stem()
+                        .map(|s| s.to_string_lossy().into_owned())
+                        .unwrap_or_default(),
+                );
                 let names = folder_names(&observations);
                 let mut reps = Vec::new();
                 for ((_, files), name) in done.iter().zip(&names) {
@@ -405,7 +476,7 @@ pub fn batch(a: &BatchArgs) -> Result<(), CliError> {
             );
             let entry = res.map_err(|e| format!("{label}: {e}"));
             if let Err(e) = &entry {
-                bar.println(format!("error: {e}"));
+                bar.suspend(|| eprintln!("error: {e}"));
             }
             if let Ok(mut g) = reports.lock() {
                 g.push((i, entry));
@@ -424,7 +495,8 @@ pub fn batch(a: &BatchArgs) -> Result<(), CliError> {
         match r {
             Ok(reps) => {
                 for rep in reps {
-                    let line = serde_json::to_string(rep).map_err(|e| CliError::Runtime(e.to_string()))?;
+                    let line =
+                        serde_json::to_string(rep).map_err(|e| CliError::Runtime(e.to_string()))?;
                     jsonl.extend_from_slice(line.as_bytes());
                     jsonl.push(b'\n');
                     summary.push_str(&summary_line(rep));
@@ -462,7 +534,10 @@ pub fn batch(a: &BatchArgs) -> Result<(), CliError> {
     let mut stdout = std::io::stdout().lock();
     let _ = stdout.write_all(summary.as_bytes());
     if !failures.is_empty() && ok.is_empty() {
-        return Err(CliError::Runtime(format!("all {} job(s) failed", failures.len())));
+        return Err(CliError::Runtime(format!(
+            "all {} job(s) failed",
+            failures.len()
+        )));
     }
     Ok(())
 }
@@ -476,7 +551,8 @@ pub fn demo_cmd(a: &DemoArgs) -> Result<(), CliError> {
         )));
     }
     let mut pipeline = build_pipeline(&a.pipeline)?;
-    let observations = demo::demo_observations(a.resolution).map_err(|e| CliError::Runtime(one_line(e)))?;
+    let observations =
+        demo::demo_observations(a.resolution).map_err(|e| CliError::Runtime(one_line(e)))?;
     let out = OutputOptions {
         world: a.pipeline.world,
         reports_only: false,

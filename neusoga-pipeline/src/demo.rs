@@ -11,7 +11,7 @@
 
 use ndarray::Array2;
 
-use crate::observe::{project_mesh, Frame, ObserveError, ObserveOptions, Observation, View};
+use crate::observe::{project_mesh, Frame, Observation, ObserveError, ObserveOptions, View};
 
 /// A triangle mesh: vertices and triangles (indices into `vertices`).
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -87,10 +87,15 @@ impl DemoMesh {
 pub fn chair_mesh() -> DemoMesh {
     let mut m = DemoMesh::default();
     let t = 0.1; // leg thickness
-    // Seat.
+                 // Seat.
     m.add_box([0.0, 0.0, 0.9], [1.0, 1.0, 1.0]);
     // Legs.
-    for (x, y) in [(0.0, 0.0), (1.0 - t, 0.0), (0.0, 1.0 - t), (1.0 - t, 1.0 - t)] {
+    for (x, y) in [
+        (0.0, 0.0),
+        (1.0 - t, 0.0),
+        (0.0, 1.0 - t),
+        (1.0 - t, 1.0 - t),
+    ] {
         m.add_box([x, y, 0.0], [x + t, y + t, 0.9]);
     }
     // A stretcher between the front legs, low.
@@ -145,7 +150,7 @@ pub fn bicycle_mask(size: usize) -> Array2<bool> {
     let wheel_r = 105.0 * s;
     let tyre = 12.0 * s;
     let half = 5.0 * s; // half-width of the frame tubes and spokes
-    let spoke = 2.6 * s;
+    let spoke = 3.5 * s;
     let rear = (130.0 * s, 330.0 * s);
     let front = (382.0 * s, 330.0 * s);
     let crank = (245.0 * s, 330.0 * s);
@@ -166,7 +171,7 @@ pub fn bicycle_mask(size: usize) -> Array2<bool> {
     let spoke_angles: Vec<f64> = (0..5)
         .map(|k| std::f64::consts::TAU * k as f64 / 5.0 + 0.3)
         .collect();
-    Array2::from_shape_fn((size, size), |(r, c)| {
+    let mask = Array2::from_shape_fn((size, size), |(r, c)| {
         let (x, y) = (c as f64 + 0.5, r as f64 + 0.5);
         for centre in [rear, front] {
             let d = ((x - centre.0).powi(2) + (y - centre.1).powi(2)).sqrt();
@@ -185,7 +190,53 @@ pub fn bicycle_mask(size: usize) -> Array2<bool> {
         tubes
             .iter()
             .any(|&(a, b)| dist_to_segment(x, y, a, b) <= half)
-    })
+    });
+    // Where tubes and spokes meet at shallow angles the drawing leaves slivers of background a
+    // few pixels large; fill them so that the voids are the wheel sectors and frame triangles.
+    fill_small_holes(mask, (30.0 * s * s).max(4.0) as usize)
+}
+
+/// Fill the holes (4-connected background components not touching the border) of fewer than
+/// `max_area` pixels.
+pub fn fill_small_holes(mut mask: Array2<bool>, max_area: usize) -> Array2<bool> {
+    let (rows, cols) = mask.dim();
+    let mut seen = Array2::from_elem((rows, cols), false);
+    let mut stack = Vec::new();
+    for r0 in 0..rows {
+        for c0 in 0..cols {
+            if mask[[r0, c0]] || seen[[r0, c0]] {
+                continue;
+            }
+            let mut comp = Vec::new();
+            let mut border = false;
+            seen[[r0, c0]] = true;
+            stack.push((r0, c0));
+            while let Some((r, c)) = stack.pop() {
+                comp.push((r, c));
+                if r == 0 || c == 0 || r + 1 == rows || c + 1 == cols {
+                    border = true;
+                }
+                let nb = [
+                    (r.wrapping_sub(1), c),
+                    (r + 1, c),
+                    (r, c.wrapping_sub(1)),
+                    (r, c + 1),
+                ];
+                for (rr, cc) in nb {
+                    if rr < rows && cc < cols && !mask[[rr, cc]] && !seen[[rr, cc]] {
+                        seen[[rr, cc]] = true;
+                        stack.push((rr, cc));
+                    }
+                }
+            }
+            if !border && comp.len() < max_area {
+                for (r, c) in comp {
+                    mask[[r, c]] = true;
+                }
+            }
+        }
+    }
+    mask
 }
 
 /// The demo observations at `resolution`² px: the chair from the front (view xz) and from the

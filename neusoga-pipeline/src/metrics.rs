@@ -46,7 +46,11 @@ pub fn threshold(field: &Array2<f64>, level: f64) -> Array2<bool> {
 pub fn boundary_pixel_count(mask: ArrayView2<bool>) -> usize {
     let (rows, cols) = mask.dim();
     let at = |r: isize, c: isize| -> bool {
-        r >= 0 && c >= 0 && (r as usize) < rows && (c as usize) < cols && mask[[r as usize, c as usize]]
+        r >= 0
+            && c >= 0
+            && (r as usize) < rows
+            && (c as usize) < cols
+            && mask[[r as usize, c as usize]]
     };
     let mut n = 0;
     for r in 0..rows as isize {
@@ -67,7 +71,11 @@ pub type Segment = (Point2<f64>, Point2<f64>);
 pub fn boundary_segments(mask: ArrayView2<bool>) -> Vec<Segment> {
     let (rows, cols) = mask.dim();
     let at = |r: isize, c: isize| -> bool {
-        r >= 0 && c >= 0 && (r as usize) < rows && (c as usize) < cols && mask[[r as usize, c as usize]]
+        r >= 0
+            && c >= 0
+            && (r as usize) < rows
+            && (c as usize) < cols
+            && mask[[r as usize, c as usize]]
     };
     let mut segs = Vec::new();
     for r in 0..rows as isize {
@@ -195,8 +203,16 @@ impl<'a> SegmentIndex<'a> {
     fn cell_of(&self, p: Point2<f64>) -> (usize, usize) {
         let c = ((p.x - self.x0) / self.cell).floor();
         let r = ((p.y - self.y0) / self.cell).floor();
-        let c = if c.is_finite() { c.clamp(0.0, (self.nx - 1) as f64) } else { 0.0 };
-        let r = if r.is_finite() { r.clamp(0.0, (self.ny - 1) as f64) } else { 0.0 };
+        let c = if c.is_finite() {
+            c.clamp(0.0, (self.nx - 1) as f64)
+        } else {
+            0.0
+        };
+        let r = if r.is_finite() {
+            r.clamp(0.0, (self.ny - 1) as f64)
+        } else {
+            0.0
+        };
         (c as usize, r as usize)
     }
 
@@ -247,7 +263,12 @@ fn directed(from: &[Segment], to: &[Segment], bounds: [f64; 4]) -> (f64, f64) {
 }
 
 fn bounds_of(a: &[Segment], b: &[Segment]) -> [f64; 4] {
-    let mut bb = [f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY];
+    let mut bb = [
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    ];
     for s in a.iter().chain(b.iter()) {
         for p in [s.0, s.1] {
             if p.x.is_finite() && p.y.is_finite() {
@@ -367,13 +388,24 @@ mod tests {
         let d = segment_distance(&obs, &cur);
         let mut brute = 0.0f64;
         for (p, _) in samples(&obs, SAMPLE_STEP) {
-            let best = cur.iter().map(|s| seg_dist(p, s)).fold(f64::INFINITY, f64::min);
+            let best = cur
+                .iter()
+                .map(|s| seg_dist(p, s))
+                .fold(f64::INFINITY, f64::min);
             brute = brute.max(best);
         }
         for (p, _) in samples(&cur, SAMPLE_STEP) {
-            let best = obs.iter().map(|s| seg_dist(p, s)).fold(f64::INFINITY, f64::min);
+            let best = obs
+                .iter()
+                .map(|s| seg_dist(p, s))
+                .fold(f64::INFINITY, f64::min);
             brute = brute.max(best);
         }
-        assert!((d.hausdorff - brute).abs() < 1e-12, "{} vs {}", d.hausdorff, brute);
+        assert!(
+            (d.hausdorff - brute).abs() < 1e-12,
+            "{} vs {}",
+            d.hausdorff,
+            brute
+        );
     }
 }

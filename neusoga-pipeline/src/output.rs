@@ -134,7 +134,9 @@ impl Report {
             iou: m.iou,
             hausdorff: m.distance.map(|d| d.hausdorff),
             mean_distance: m.distance.map(|d| d.mean),
-            hausdorff_directed: m.distance.map(|d| [d.observation_to_curve, d.curve_to_observation]),
+            hausdorff_directed: m
+                .distance
+                .map(|d| [d.observation_to_curve, d.curve_to_observation]),
             parts: m.parts,
             rings: m.rings,
             control_points: m.control_points,
@@ -168,7 +170,11 @@ pub struct RunFiles {
 
 impl RunFiles {
     /// Render every file of DESIGN §5 into memory.
-    pub fn build(obs: &Observation, a: &Abstraction, opts: OutputOptions) -> Result<RunFiles, ArtifactError> {
+    pub fn build(
+        obs: &Observation,
+        a: &Abstraction,
+        opts: OutputOptions,
+    ) -> Result<RunFiles, ArtifactError> {
         let mut files = Vec::new();
         let mut json = a.model.to_json();
         if !json.ends_with('\n') {
@@ -176,24 +182,30 @@ impl RunFiles {
         }
         files.push(("model.json".to_string(), json.into_bytes()));
         if opts.world {
-            let w = world_model(&a.model, &obs.frame).map_err(|e| ArtifactError::Npy(format!("world model: {e}")))?;
+            let w = world_model(&a.model, &obs.frame)
+                .map_err(|e| ArtifactError::Npy(format!("world model: {e}")))?;
             let mut json = w.to_json();
             json.push('\n');
             files.push(("model_world.json".to_string(), json.into_bytes()));
         }
         let report = Report::new(obs, a);
         if let Some(r) = &report {
-            files.push(("report.json".to_string(), artifacts::to_json_bytes(r, "report.json")?));
+            files.push((
+                "report.json".to_string(),
+                artifacts::to_json_bytes(r, "report.json")?,
+            ));
         }
         if !opts.reports_only {
             let control: Vec<Vec<Point2<f64>>> = a.part_rings.iter().flatten().cloned().collect();
             let (rows, cols) = a.mask.dim();
             let svg = neusoga_areaspline::to_svg(&control, &a.boundary, cols as f64, rows as f64);
             files.push(("model.svg".to_string(), svg.into_bytes()));
-            let png = render::stages(a).to_png().map_err(|message| ArtifactError::Image {
-                path: "stages.png".into(),
-                message,
-            })?;
+            let png = render::stages(a)
+                .to_png()
+                .map_err(|message| ArtifactError::Image {
+                    path: "stages.png".into(),
+                    message,
+                })?;
             files.push(("stages.png".to_string(), png));
             files.push(("edt.npy".to_string(), artifacts::npy_bytes(&a.edt)));
             files.push(("field.npy".to_string(), artifacts::npy_bytes(&a.field)));

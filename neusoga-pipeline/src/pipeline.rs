@@ -35,7 +35,9 @@ use std::time::Instant;
 
 use nalgebra::Point2;
 use ndarray::Array2;
-use neusoga_areaspline::{AreaSpline, Composition, Grid, ImageSize, Kernel, Model, ModelPart, LEVEL};
+use neusoga_areaspline::{
+    AreaSpline, Composition, Grid, ImageSize, Kernel, Model, ModelPart, LEVEL,
+};
 use neusoga_percept::{IdentitySegmenter, Prompt, Scene, Segmentation, Segmenter};
 use neusoga_scalespace::{GeometryOptions, MaskGeometry, PartitionGeometry};
 use neusoga_topo::{betti_numbers, Betti, DefaultExtractor, Topology, TopologyExtractor};
@@ -50,6 +52,12 @@ pub const TAU_FACTOR: f64 = 0.5;
 pub const DP_FACTOR: f64 = 0.5;
 /// The kernel's corner rounding may use `CORNER_FACTOR` · E.
 pub const CORNER_FACTOR: f64 = 0.5;
+/// Smallest ring perimeter kept by stage G in the error-bounded mode, px (a single pixel's
+/// ring has 2.83).
+pub const MIN_RING_LENGTH: f64 = 2.0;
+/// Smallest ring |area| kept by stage G in the error-bounded mode, px² (a single pixel's ring
+/// has 0.5).
+pub const MIN_RING_AREA: f64 = 0.25;
 
 /// How far a 90° convex corner of a control polygon is cut by the boundary `G = 1/2`, in units
 /// of the knot spacing h, for degree `d` (DESIGN §4: 0.33 h for d = 1 to 0.46 h for d = 3).
@@ -422,6 +430,10 @@ impl Pipeline {
                 g.fusion.sigma_weight *= s;
                 g.fusion.tau = TAU_FACTOR * o.max_error;
                 g.dp_tolerance = DP_FACTOR * o.max_error;
+                // Keep every ring down to a single pixel (perimeter 2.83, area 0.5): the Betti
+                // check then lowers R until such small holes and specks survive.
+                g.min_ring_length = MIN_RING_LENGTH;
+                g.min_ring_area = MIN_RING_AREA;
                 (o.max_error, s)
             }
         };
@@ -491,18 +503,32 @@ impl Pipeline {
         let t = Instant::now();
         let params = self.parameters(rows, cols);
         let (geometry, part_rings, composition) = if segmentation.parts.len() == 1 {
-            let g = neusoga_scalespace::abstract_mask(segmentation.parts[0].mask.view(), &params.geometry)?;
+            let g = neusoga_scalespace::abstract_mask(
+                segmentation.parts[0].mask.view(),
+                &params.geometry,
+            )?;
             let rings = vec![g.rings.clone()];
-            (PartsGeometry::Separate(vec![g]), rings, CompositionMode::Sum)
+            (
+                PartsGeometry::Separate(vec![g]),
+                rings,
+                CompositionMode::Sum,
+            )
         } else if segmentation.partition {
             let labels = segmentation.labels(rows, cols);
             let pg = neusoga_scalespace::abstract_partition(labels.view(), &params.geometry)?;
             let rings = pg.parts.clone();
-            (PartsGeometry::Partition(Box::new(pg)), rings, CompositionMode::Sum)
+            (
+                PartsGeometry::Partition(Box::new(pg)),
+                rings,
+                CompositionMode::Sum,
+            )
         } else {
             let mut gs = Vec::new();
             for p in &segmentation.parts {
-                gs.push(neusoga_scalespace::abstract_mask(p.mask.view(), &params.geometry)?);
+                gs.push(neusoga_scalespace::abstract_mask(
+                    p.mask.view(),
+                    &params.geometry,
+                )?);
             }
             let rings = gs.iter().map(|g| g.rings.clone()).collect();
             let comp = match self.options.overlap {
@@ -529,21 +555,39 @@ impl Pipeline {
             None => {
                 let h = CORNER_FACTOR * params.max_error / corner_cut(d);
                 let r_err = 0.5 * (d as f64 + 1.0) * h;
-                let r_feat = if min_core.is_finite() { min_core.max(self.options.min_radius) } else { r_err };
-                (r_err.min(r_feat).max(self.options.min_radius), Some(r_err), Some(r_feat))
+                let r_feat = if min_core.is_finite() {
+                    min_core.max(self.options.min_radius)
+                } else {
+                    r_err
+                };
+                (
+                    r_err.min(r_feat).max(self.options.min_radius),
+                    Some(r_err),
+                    Some(r_feat),
+                )
             }
         };
         let grid = Grid::pixel_centers(cols, rows);
+        // The topology the control polygons can carry: the observation's, less the rings that
+        // stage G dropped (reported in `lost`); reducing R cannot bring those back.
+        let target = achievable_betti(betti_obs, &geometry);
         let mut radius = initial;
         let mut tried = Vec::new();
         let (model, field, kernel) = loop {
             tried.push(radius);
             let kernel = Kernel::from_radius(d, radius)?;
-            let model = build_model(&part_rings, &kernel, composition, cols, rows, Some(&obs.frame));
+            let model = build_model(
+                &part_rings,
+                &kernel,
+                composition,
+                cols,
+                rows,
+                Some(&obs.frame),
+            );
             let field = compose_raster(&model, &grid)?;
             let ok = !self.options.betti_check || {
                 let model_mask = metrics::threshold(&field, LEVEL);
-                betti_numbers(model_mask.view(), conn) == betti_obs
+                betti_numbers(model_mask.view(), conn) == target
             };
             let next = radius * self.options.radius_step;
             if ok || radius <= self.options.min_radius * (1.0 + 1e-12) {
@@ -601,7 +645,11 @@ impl Pipeline {
             let control_points: usize = part_rings.iter().flatten().map(Vec::len).sum();
             let rings_n: usize = part_rings.iter().map(Vec::len).sum();
             let boundary_pixels = metrics::boundary_pixel_count(mask.view());
-            let input = if obs.input_points > 0 { obs.input_points } else { boundary_pixels };
+            let input = if obs.input_points > 0 {
+                obs.input_points
+            } else {
+                boundary_pixels
+            };
             let lost = lost_features(&topology, &geometry, &model_mask, betti_model);
             metrics_out = Some(Metrics {
                 iou: metrics::iou(mask.view(), model_mask.view()),
@@ -698,25 +746,42 @@ pub fn compose_raster(model: &Model, grid: &Grid) -> Result<Array2<f64>, Pipelin
     Ok(model.field()?.sample(grid)?)
 }
 
-/// The boundary `G = 1/2` of a model as closed rings: the field is sampled at pixel centres on
-/// a canvas grown by R + 2 px on each side (so curves close even for shapes touching the image
+/// The boundary `G = 1/2` of a model as closed rings: the field is sampled every
+/// `clamp(R/2, 0.25, 1)` px on a canvas grown by R + 2 px on each side (so curves close even for shapes touching the image
 /// border), contoured by marching squares and projected by Newton steps onto the exact curve
 /// ([`neusoga_areaspline::level_set`]).
-pub fn boundary_curve(model: &Model, rows: usize, cols: usize) -> Result<Vec<Vec<Point2<f64>>>, PipelineError> {
-    let pad = (model.kernel.radius().ceil() as usize) + 2;
-    let grid = Grid::new(
-        0.5 - pad as f64,
-        0.5 - pad as f64,
-        1.0,
-        1.0,
-        cols + 2 * pad,
-        rows + 2 * pad,
-    );
+pub fn boundary_curve(
+    model: &Model,
+    rows: usize,
+    cols: usize,
+) -> Result<Vec<Vec<Point2<f64>>>, PipelineError> {
+    // Kernels narrower than 2 px make features smaller than a pixel: trace them on a finer grid.
+    let step = (model.kernel.radius() / 2.0).clamp(0.25, 1.0);
+    let pad = model.kernel.radius() + 2.0;
+    let n = |len: usize| ((len as f64 + 2.0 * pad) / step).ceil() as usize;
+    let grid = Grid::new(0.5 - pad, 0.5 - pad, step, step, n(cols), n(rows));
     let field = model.field()?;
     let raster = field.sample(&grid)?;
     let mut curves = neusoga_areaspline::level_set(&field, &raster, &grid, model.level)?;
     curves.retain(|c| c.len() >= 3);
     Ok(curves)
+}
+
+/// The observation's Betti numbers less the rings that stage G dropped.
+fn achievable_betti(observed: Betti, geometry: &PartsGeometry) -> Betti {
+    let mut b = observed;
+    if let PartsGeometry::Separate(gs) = geometry {
+        for g in gs {
+            for d in &g.dropped {
+                match g.contours.get(d.contour) {
+                    Some(c) if c.is_hole => b.b1 = b.b1.saturating_sub(1),
+                    Some(_) => b.b0 = b.b0.saturating_sub(1),
+                    None => {}
+                }
+            }
+        }
+    }
+    b
 }
 
 fn lost_features(
@@ -730,8 +795,15 @@ fn lost_features(
         for g in gs {
             for d in &g.dropped {
                 let c = g.contours.get(d.contour);
-                let kind = if c.map(|c| c.is_hole).unwrap_or(false) { "hole" } else { "component" };
-                lost.push(format!("{kind} ring {} dropped by stage G: {:?}", d.contour, d.reason));
+                let kind = if c.map(|c| c.is_hole).unwrap_or(false) {
+                    "hole"
+                } else {
+                    "component"
+                };
+                lost.push(format!(
+                    "{kind} ring {} dropped by stage G: {:?}",
+                    d.contour, d.reason
+                ));
             }
         }
     }

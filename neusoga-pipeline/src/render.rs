@@ -16,7 +16,11 @@ const GAP: usize = 4;
 
 fn panel_size(rows: usize, cols: usize) -> (usize, usize, f64) {
     let side = rows.max(cols).max(1);
-    let s = if side > MAX_PANEL { MAX_PANEL as f64 / side as f64 } else { 1.0 };
+    let s = if side > MAX_PANEL {
+        MAX_PANEL as f64 / side as f64
+    } else {
+        1.0
+    };
     let w = ((cols as f64 * s).round() as usize).max(1);
     let h = ((rows as f64 * s).round() as usize).max(1);
     (w, h, s)
@@ -55,7 +59,13 @@ pub fn stages(a: &Abstraction) -> Canvas {
 
     // 2. EDT.
     let max_d = a.edt.iter().copied().fold(0.0f32, f32::max).max(1e-6);
-    let mut p = Canvas::from_raster(&a.edt, w, h, |d| if d > 0.0 { viridis((d / max_d) as f64) } else { colors::BLACK });
+    let mut p = Canvas::from_raster(&a.edt, w, h, |d| {
+        if d > 0.0 {
+            viridis((d / max_d) as f64)
+        } else {
+            colors::BLACK
+        }
+    });
     label(&mut p, "2 edt");
     panels.push(p);
 
@@ -76,7 +86,13 @@ pub fn stages(a: &Abstraction) -> Canvas {
 
     // 4. Segmentation.
     let labels = a.segmentation.labels(rows, cols);
-    let mut p = Canvas::from_raster(&labels, w, h, |l| if l == 0 { colors::WHITE } else { palette(l as usize - 1) });
+    let mut p = Canvas::from_raster(&labels, w, h, |l| {
+        if l == 0 {
+            colors::WHITE
+        } else {
+            palette(l as usize - 1)
+        }
+    });
     label(&mut p, "4 segmentation");
     panels.push(p);
 
@@ -122,7 +138,11 @@ pub fn stages(a: &Abstraction) -> Canvas {
     // 6. Control polygons.
     let mut p = mask_panel(a, w, h, [235, 235, 235], colors::WHITE);
     for (k, rings) in a.part_rings.iter().enumerate() {
-        let col = if a.part_rings.len() == 1 { colors::DARK } else { palette(k) };
+        let col = if a.part_rings.len() == 1 {
+            colors::DARK
+        } else {
+            palette(k)
+        };
         for r in rings {
             let pts = scaled(r, s);
             p.ring(&pts, col, lw);

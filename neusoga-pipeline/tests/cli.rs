@@ -1,0 +1,417 @@
+//! The `neusoga` binary: --help, exit codes (0 ok, 1 runtime failure, 2 bad input), one-line
+//! errors for bad inputs, no partial files on failure, and a small end-to-end run + eval.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn neusoga(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_neusoga"))
+        .args(args)
+        .output()
+        .expect("run neusoga")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Exit code 2 and exactly one line on stderr starting with `error:`; returns the line.
+fn bad_input(args: &[&str]) -> String {
+    let o = neusoga(args);
+    let err = stderr(&o);
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{args:?}: status {:?}, stderr {err}",
+        o.status
+    );
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 1, "{args:?}: expected one line, got {err:?}");
+    assert!(lines[0].starts_with("error: "), "{err}");
+    lines[0].to_string()
+}
+
+fn files_in(dir: &Path) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    if let Ok(rd) = std::fs::read_dir(dir) {
+        for e in rd.flatten() {
+            let p = e.path();
+            if p.is_dir() {
+                out.extend(files_in(&p));
+            } else {
+                out.push(p);
+            }
+        }
+    }
+    out
+}
+
+fn write_png(path: &Path, w: u32, h: u32, f: impl Fn(u32, u32) -> bool) {
+    let img = image::GrayImage::from_fn(w, h, |x, y| image::Luma([if f(x, y) { 255 } else { 0 }]));
+    img.save(path).unwrap();
+}
+
+#[test]
+fn help_lists_every_subcommand_and_option() {
+    let o = neusoga(&["--help"]);
+    assert_eq!(o.status.code(), Some(0));
+    let out = String::from_utf8_lossy(&o.stdout);
+    for s in ["run", "eval", "batch", "demo", "Usage: neusoga"] {
+        assert!(out.contains(s), "--help lacks {s}:\n{out}");
+    }
+    let o = neusoga(&["run", "--help"]);
+    assert_eq!(o.status.code(), Some(0));
+    let out = String::from_utf8_lossy(&o.stdout);
+    for s in [
+        "--out",
+        "--view",
+        "--resolution",
+        "--segmenter",
+        "--sam-encoder",
+        "--sam-decoder",
+        "--degree",
+        "--radius",
+        "--max-error",
+        "--preset",
+        "--composition",
+        "--world",
+        "--ann-id",
+        "identity",
+        "parts",
+        "sam",
+    ] {
+        assert!(out.contains(s), "run --help lacks {s}:\n{out}");
+    }
+    for sub in ["eval", "batch", "demo"] {
+        let o = neusoga(&[sub, "--help"]);
+        assert_eq!(o.status.code(), Some(0), "{sub} --help");
+        assert!(String::from_utf8_lossy(&o.stdout).contains("--out"));
+    }
+    let o = neusoga(&["--version"]);
+    assert_eq!(o.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&o.stdout).starts_with("neusoga "));
+}
+
+#[test]
+fn usage_errors_exit_2_with_one_line() {
+    bad_input(&[]);
+    bad_input(&["frobnicate"]);
+    bad_input(&["run"]);
+    bad_input(&["run", "x.png"]); // no --out
+    bad_input(&["run", "x.png", "--out", "o", "--segmenter", "magic"]);
+    bad_input(&["run", "x.png", "--out", "o", "--degree", "three"]);
+}
+
+#[test]
+fn bad_inputs_exit_2_with_one_line_and_write_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let out = d.join("out");
+    let out_s = out.to_str().unwrap();
+    let w = |name: &str, bytes: &[u8]| {
+        let p = d.join(name);
+        std::fs::write(&p, bytes).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let mask = d.join("mask.png");
+    write_png(&mask, 40, 30, |x, y| {
+        (8..30).contains(&x) && (5..25).contains(&y)
+    });
+    let mask_s = mask.to_str().unwrap().to_string();
+    let cases: Vec<(Vec<String>, &str)> = vec![
+        (vec!["run".into(), "/nonexistent/a.png".into()], "a.png"),
+        (vec!["run".into(), w("a.unknown", b"abc")], "a.unknown"),
+        (vec!["run".into(), w("empty.txt", b"")], "empty.txt"),
+        (
+            vec!["run".into(), w("bad.txt", b"1,2,3\n4,five,6\n")],
+            "bad.txt",
+        ),
+        (
+            vec!["run".into(), w("nan.xyz", b"1 2 3\nnan 1 2\n")],
+            "nan.xyz",
+        ),
+        (
+            vec!["run".into(), w("short.off", b"OFF\n4 1 0\n0 0 0\n1 0 0\n")],
+            "short.off",
+        ),
+        (
+            vec![
+                "run".into(),
+                w("idx.off", b"OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"),
+            ],
+            "idx.off",
+        ),
+        (
+            vec![
+                "run".into(),
+                w("broken.png", b"\x89PNG\r\n\x1a\nnot really"),
+            ],
+            "broken.png",
+        ),
+        (
+            vec!["run".into(), w("notcoco.json", b"{\"hello\": 1}")],
+            "notcoco.json",
+        ),
+        (vec!["run".into(), w("black.png", &black_png())], "black"),
+        (
+            vec![
+                "run".into(),
+                mask_s.clone(),
+                "--view".into(),
+                "sideways".into(),
+            ],
+            "view",
+        ),
+        (
+            vec![
+                "run".into(),
+                mask_s.clone(),
+                "--resolution".into(),
+                "0".into(),
+            ],
+            "resolution",
+        ),
+        (
+            vec!["run".into(), mask_s.clone(), "--max-error=-1".into()],
+            "max_error",
+        ),
+        (
+            vec!["run".into(), mask_s.clone(), "--radius".into(), "0".into()],
+            "radius",
+        ),
+        (
+            vec!["run".into(), mask_s.clone(), "--degree".into(), "99".into()],
+            "degree",
+        ),
+        (
+            vec![
+                "run".into(),
+                mask_s.clone(),
+                "--format".into(),
+                "bogus".into(),
+            ],
+            "format",
+        ),
+    ];
+    for (mut args, needle) in cases {
+        args.push("--out".into());
+        args.push(out_s.into());
+        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+        let line = bad_input(&refs);
+        assert!(line.contains(needle), "{refs:?}: {line}");
+        assert!(
+            files_in(&out).is_empty(),
+            "{refs:?} left files: {:?}",
+            files_in(&out)
+        );
+    }
+    #[cfg(not(feature = "sam"))]
+    {
+        let line = bad_input(&["run", &mask_s, "--out", out_s, "--segmenter", "sam"]);
+        assert!(line.contains("sam"), "{line}");
+    }
+    // eval.
+    let line = bad_input(&[
+        "eval",
+        &w("m.json", b"{\"format\": \"other\"}"),
+        "--out",
+        "f.npy",
+    ]);
+    assert!(line.contains("m.json"), "{line}");
+    let line = bad_input(&["eval", "/nonexistent/model.json", "--out", "f.npy"]);
+    assert!(line.contains("model.json"), "{line}");
+}
+
+fn black_png() -> Vec<u8> {
+    let img = image::GrayImage::new(16, 16);
+    let mut buf = std::io::Cursor::new(Vec::new());
+    img.write_to(&mut buf, image::ImageFormat::Png).unwrap();
+    buf.into_inner()
+}
+
+#[test]
+fn run_writes_every_file_and_eval_reproduces_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let mask = d.join("ring.png");
+    // An annulus (one hole) and a separate square.
+    write_png(&mask, 96, 64, |x, y| {
+        let (dx, dy) = (x as f64 + 0.5 - 32.0, y as f64 + 0.5 - 32.0);
+        let r = (dx * dx + dy * dy).sqrt();
+        (10.0..24.0).contains(&r) || ((64..88).contains(&x) && (20..44).contains(&y))
+    });
+    let out = d.join("out");
+    let o = neusoga(&[
+        "run",
+        mask.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let mut names: Vec<String> = files_in(&out)
+        .iter()
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "edt.npy",
+            "field.npy",
+            "model.json",
+            "model.svg",
+            "report.json",
+            "stages.png",
+            "topology.json"
+        ]
+    );
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["betti_observation"]["b0"], 2);
+    assert_eq!(report["betti_observation"]["b1"], 1);
+    assert_eq!(report["betti_model"], report["betti_observation"]);
+    assert!(report["iou"].as_f64().unwrap() > 0.95);
+    // eval at the model's own size reproduces field.npy; at scale 2 it has twice the size.
+    let f2 = d.join("again.npy");
+    let o = neusoga(&[
+        "eval",
+        out.join("model.json").to_str().unwrap(),
+        "--out",
+        f2.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let a =
+        neusoga_pipeline::artifacts::read_npy_f64(&std::fs::read(out.join("field.npy")).unwrap())
+            .unwrap();
+    let b = neusoga_pipeline::artifacts::read_npy_f64(&std::fs::read(&f2).unwrap()).unwrap();
+    assert_eq!(a.dim(), (64, 96));
+    let diff = a
+        .iter()
+        .zip(b.iter())
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max);
+    assert!(diff <= 1e-12, "{diff}");
+    let f3 = d.join("big.png");
+    let o = neusoga(&[
+        "eval",
+        out.join("model.json").to_str().unwrap(),
+        "--scale",
+        "2",
+        "--out",
+        f3.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let img = image::open(&f3).unwrap();
+    assert_eq!((img.width(), img.height()), (192, 128));
+    let o = neusoga(&[
+        "eval",
+        out.join("model.json").to_str().unwrap(),
+        "--size",
+        "30x20",
+        "--out",
+        f3.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    bad_input(&[
+        "eval",
+        out.join("model.json").to_str().unwrap(),
+        "--size",
+        "30by20",
+        "--out",
+        f3.to_str().unwrap(),
+    ]);
+    bad_input(&[
+        "eval",
+        out.join("model.json").to_str().unwrap(),
+        "--out",
+        "x.txt",
+    ]);
+}
+
+#[test]
+fn unwritable_output_is_a_runtime_failure() {
+    let dir = tempfile::tempdir().unwrap();
+    let mask = dir.path().join("m.png");
+    write_png(&mask, 32, 32, |x, y| {
+        (4..28).contains(&x) && (4..28).contains(&y)
+    });
+    // The output "folder" is an existing file.
+    let blocker = dir.path().join("blocker");
+    std::fs::write(&blocker, b"x").unwrap();
+    let o = neusoga(&[
+        "run",
+        mask.to_str().unwrap(),
+        "--out",
+        blocker.join("sub").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert_eq!(stderr(&o).lines().count(), 1, "{}", stderr(&o));
+}
+
+#[test]
+fn demo_and_batch() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let out = d.join("demo");
+    let o = neusoga(&["demo", "--out", out.to_str().unwrap(), "--resolution", "96"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    for sub in [
+        "demo-chair-xz",
+        "demo-chair-yz",
+        "demo-lamp-xz",
+        "demo-bicycle",
+    ] {
+        assert!(out.join(sub).join("model.json").is_file(), "{sub} missing");
+        assert!(out.join(sub).join("stages.png").is_file(), "{sub} missing");
+    }
+    // batch: two good inputs (one in two views), one bad; failures do not stop the batch.
+    let m1 = d.join("a.png");
+    write_png(&m1, 40, 40, |x, y| {
+        (5..35).contains(&x) && (10..30).contains(&y)
+    });
+    let cloud = d.join("c.xyz");
+    let mut txt = String::new();
+    for i in 0..40 {
+        for j in 0..40 {
+            txt.push_str(&format!(
+                "{} {} {}\n",
+                i as f64 / 40.0,
+                j as f64 / 40.0,
+                ((i + j) % 3) as f64 / 40.0
+            ));
+        }
+    }
+    std::fs::write(&cloud, txt).unwrap();
+    let bad = d.join("bad.txt");
+    std::fs::write(&bad, b"not numbers\n").unwrap();
+    let bout = d.join("batch");
+    let o = neusoga(&[
+        "batch",
+        m1.to_str().unwrap(),
+        cloud.to_str().unwrap(),
+        bad.to_str().unwrap(),
+        "--out",
+        bout.to_str().unwrap(),
+        "--view",
+        "xy;xz",
+        "--resolution",
+        "64",
+        "--jobs",
+        "2",
+    ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let jsonl = std::fs::read_to_string(bout.join("reports.jsonl")).unwrap();
+    assert_eq!(jsonl.lines().count(), 3, "{jsonl}");
+    for l in jsonl.lines() {
+        let v: serde_json::Value = serde_json::from_str(l).unwrap();
+        assert!(v["iou"].as_f64().unwrap() > 0.8);
+    }
+    let summary = std::fs::read_to_string(bout.join("summary.txt")).unwrap();
+    assert!(
+        summary.contains("FAILED") && summary.contains("bad.txt"),
+        "{summary}"
+    );
+    // The bad point cloud fails once per view; the others are not affected.
+    assert!(summary.contains("2 failure(s)"), "{summary}");
+    assert!(stderr(&o).contains("bad.txt"));
+}

@@ -1,0 +1,194 @@
+//! End-to-end runs of the pipeline on generated shapes, on every ModelNet40 file of the shared
+//! data in four views, and on COCO chair and bicycle masks: no failure, IoU and Hausdorff within
+//! measured bounds (asserted with margin), Betti numbers preserved.
+
+use std::path::PathBuf;
+
+use neusoga_pipeline::demo;
+use neusoga_pipeline::observe::{self, CocoSelection, Observation, ObserveOptions, View};
+use neusoga_pipeline::{Pipeline, PipelineOptions};
+
+fn data_dir() -> Option<PathBuf> {
+    let p = std::env::var_os("NEUSOGA_DATA")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/data"))
+        });
+    p.is_dir().then_some(p)
+}
+
+struct Outcome {
+    name: String,
+    iou: f64,
+    hausdorff: f64,
+    mean: f64,
+    betti_ok: bool,
+    points: usize,
+    boundary_pixels: usize,
+}
+
+fn run(obs: &Observation, opts: PipelineOptions) -> Outcome {
+    let mut p = Pipeline::new(opts);
+    let a = p
+        .run(obs)
+        .unwrap_or_else(|e| panic!("{} ({}): {e}", obs.source, obs.view));
+    let m = a.metrics.expect("metrics");
+    let d = m.distance.expect("a boundary curve");
+    Outcome {
+        name: format!("{} [{}]", obs.source, obs.view),
+        iou: m.iou,
+        hausdorff: d.hausdorff,
+        mean: d.mean,
+        betti_ok: m.betti_observation == m.betti_model,
+        points: m.control_points,
+        boundary_pixels: m.boundary_pixels,
+    }
+}
+
+fn print(o: &Outcome) {
+    eprintln!(
+        "{:<60} iou {:.4} hausdorff {:.3} mean {:.3} betti {} points {} boundary px {}",
+        o.name,
+        o.iou,
+        o.hausdorff,
+        o.mean,
+        if o.betti_ok { "ok" } else { "LOST" },
+        o.points,
+        o.boundary_pixels
+    );
+}
+
+#[test]
+fn demo_shapes_are_reproduced() {
+    for obs in demo::demo_observations(256).unwrap() {
+        let o = run(&obs, PipelineOptions::default());
+        print(&o);
+        // Measured at 256² (dev profile): chair and lamp IoU 0.990–0.994, Hausdorff 1.50–2.26,
+        // mean 0.16–0.25; the bicycle (2–3 px spokes) IoU 0.895, Hausdorff 4.07, mean 0.37.
+        let thin = obs.source.contains("bicycle");
+        let (iou, haus) = if thin { (0.86, 6.0) } else { (0.98, 3.0) };
+        assert!(o.iou > iou, "{}: iou {}", o.name, o.iou);
+        assert!(o.hausdorff < haus, "{}: hausdorff {}", o.name, o.hausdorff);
+        assert!(o.mean < 0.6, "{}: mean {}", o.name, o.mean);
+        assert!(o.betti_ok, "{}: Betti numbers differ", o.name);
+        assert!(
+            o.points < o.boundary_pixels,
+            "{}: {} points",
+            o.name,
+            o.points
+        );
+    }
+}
+
+#[test]
+fn paper_preset_is_close() {
+    let obs = &demo::demo_observations(256).unwrap()[0];
+    let e = run(obs, PipelineOptions::default());
+    let p = run(
+        obs,
+        PipelineOptions {
+            preset: neusoga_pipeline::Preset::Paper,
+            ..Default::default()
+        },
+    );
+    print(&e);
+    print(&p);
+    // Measured at 256²: paper preset IoU 0.99 with 68 points, error-bounded 0.991 with 65.
+    assert!(p.iou > 0.97, "paper preset iou {}", p.iou);
+    assert!(e.iou > 0.98, "error-bounded iou {}", e.iou);
+    assert!(
+        p.points < 3 * e.points,
+        "paper {} vs error-bounded {}",
+        p.points,
+        e.points
+    );
+}
+
+#[test]
+fn every_modelnet_file_in_four_views() {
+    let Some(dir) = data_dir() else {
+        eprintln!("skipping: shared data folder not found (set NEUSOGA_DATA)");
+        return;
+    };
+    let mut files = Vec::new();
+    for class in std::fs::read_dir(dir.join("modelnet40")).unwrap() {
+        let class = class.unwrap().path();
+        for f in std::fs::read_dir(&class).unwrap() {
+            let f = f.unwrap().path();
+            if matches!(
+                f.extension().and_then(|e| e.to_str()),
+                Some("txt") | Some("off")
+            ) {
+                files.push(f);
+            }
+        }
+    }
+    files.sort();
+    assert!(!files.is_empty());
+    let opts = ObserveOptions {
+        resolution: 256,
+        views: vec![
+            View::Xy,
+            View::Xz,
+            View::Yz,
+            View::Direction([1.0, 1.0, 1.0]),
+        ],
+        ..Default::default()
+    };
+    let mut outcomes = Vec::new();
+    for f in &files {
+        let obs = observe::load(f, &opts).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        assert_eq!(obs.len(), 4);
+        for o in &obs {
+            let out = run(o, PipelineOptions::default());
+            print(&out);
+            outcomes.push(out);
+        }
+    }
+    let n = outcomes.len();
+    let kept = outcomes.iter().filter(|o| o.betti_ok).count();
+    let mut ious: Vec<f64> = outcomes.iter().map(|o| o.iou).collect();
+    ious.sort_by(f64::total_cmp);
+    eprintln!(
+        "{n} views: median IoU {:.4}, min {:.4}, Betti kept {kept}/{n}",
+        ious[n / 2],
+        ious[0]
+    );
+    let mut hs: Vec<f64> = outcomes.iter().map(|o| o.hausdorff).collect();
+    hs.sort_by(f64::total_cmp);
+    eprintln!("median Hausdorff {:.3}, max {:.3}", hs[n / 2], hs[n - 1]);
+    // Measured at 256² (52 views): IoU median 0.986, min 0.799 (plant, xz: a few thin leaves);
+    // Hausdorff median 1.64, max 10.0 (plant, yz); Betti kept in 45/52 views (the lost ones
+    // are sub-pixel holes between mesh parts).
+    for o in &outcomes {
+        assert!(o.iou > 0.75, "{}: iou {}", o.name, o.iou);
+        assert!(o.hausdorff < 15.0, "{}: hausdorff {}", o.name, o.hausdorff);
+    }
+    assert!(ious[n / 2] > 0.975, "median IoU {}", ious[n / 2]);
+    assert!(hs[n / 2] < 2.5, "median Hausdorff {}", hs[n / 2]);
+    assert!(kept * 100 >= n * 80, "Betti kept in only {kept}/{n} views");
+}
+
+#[test]
+fn coco_chair_and_bicycle() {
+    let Some(dir) = data_dir() else {
+        eprintln!("skipping: shared data folder not found (set NEUSOGA_DATA)");
+        return;
+    };
+    let ann = dir.join("coco/COCO-MINI/instances_val2017.json");
+    // 125303: the bicycle of image 370208; 381710 and 103487: chairs.
+    for id in [125303u64, 381710, 103487] {
+        let opts = ObserveOptions {
+            coco: CocoSelection::Annotation(id),
+            ..Default::default()
+        };
+        let obs = observe::load(&ann, &opts).unwrap_or_else(|e| panic!("annotation {id}: {e}"));
+        assert_eq!(obs.len(), 1);
+        let o = run(&obs[0], PipelineOptions::default());
+        print(&o);
+        // Measured: IoU 0.959–0.993, Hausdorff 1.67–2.41 px.
+        assert!(o.iou > 0.94, "{}: iou {}", o.name, o.iou);
+        assert!(o.hausdorff < 3.2, "{}: hausdorff {}", o.name, o.hausdorff);
+        assert!(o.betti_ok, "{}: Betti numbers differ", o.name);
+    }
+}
