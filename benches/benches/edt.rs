@@ -18,8 +18,11 @@ use neusoga_edt::{distance_transform_with, EdtOptions};
 use std::hint::black_box;
 use std::time::Duration;
 
+/// A benchmark mask generator: `(rows, cols, seed) -> mask`.
+type MaskGen = fn(usize, usize, u64) -> ndarray::Array2<bool>;
+
 fn bench_edt(c: &mut Criterion) {
-    let kinds: [(&str, fn(usize, usize, u64) -> ndarray::Array2<bool>); 3] = [
+    let kinds: [(&str, MaskGen); 3] = [
         ("blob", masks::blob),
         ("thin", masks::thin),
         ("thin_complement", masks::thin_complement),
@@ -65,7 +68,7 @@ fn cpu_time_table() {
         .ok()
         .map(|s| s.split(',').filter_map(|t| t.trim().parse().ok()).collect())
         .unwrap_or_else(|| vec![512, 1024, 2048, 4032, 4096]);
-    let kinds: [(&str, fn(usize, usize, u64) -> ndarray::Array2<bool>); 3] = [
+    let kinds: [(&str, MaskGen); 3] = [
         ("blob", masks::blob),
         ("thin", masks::thin),
         ("thin_complement", masks::thin_complement),
