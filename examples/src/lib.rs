@@ -1,1 +1,3 @@
-//! Runnable examples of the NeuSOGA crates live in `examples/`; this library is empty.
+//! Runnable examples of the NeuSOGA crates live in `examples/examples/`; this library only
+//! compiles and tests the code of the workspace README (below) so that it stays true.
+#![doc = include_str!("../../README.md")]
