@@ -8,22 +8,8 @@ use neusoga_pipeline::observe::{
     self, CocoFile, CocoSegmentation, CocoSelection, Instances, ObserveOptions, View,
 };
 
-fn data_dir() -> Option<PathBuf> {
-    let p = std::env::var_os("NEUSOGA_DATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/data"))
-        });
-    if p.is_dir() {
-        Some(p)
-    } else {
-        eprintln!(
-            "skipping: data folder {} not found (set NEUSOGA_DATA)",
-            p.display()
-        );
-        None
-    }
-}
+mod common;
+use common::data_dir;
 
 fn area(m: &Array2<bool>) -> usize {
     m.iter().filter(|&&v| v).count()

@@ -2,20 +2,12 @@
 //! data in four views, and on COCO chair and bicycle masks: no failure, IoU and Hausdorff within
 //! measured bounds (asserted with margin), Betti numbers preserved.
 
-use std::path::PathBuf;
-
 use neusoga_pipeline::demo;
 use neusoga_pipeline::observe::{self, CocoSelection, Observation, ObserveOptions, View};
 use neusoga_pipeline::{Pipeline, PipelineOptions};
 
-fn data_dir() -> Option<PathBuf> {
-    let p = std::env::var_os("NEUSOGA_DATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/data"))
-        });
-    p.is_dir().then_some(p)
-}
+mod common;
+use common::data_dir;
 
 struct Outcome {
     name: String,

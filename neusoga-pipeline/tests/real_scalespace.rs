@@ -2,30 +2,14 @@
 //! COCO masks, loaded through `neusoga_pipeline::observe`. Skips with a printed reason when the
 //! data folder is absent.
 
-use std::path::PathBuf;
-
 use ndarray::Array2;
 use neusoga_pipeline::observe::{self, CocoSelection, ObserveOptions, View};
 use neusoga_scalespace::{
     abstract_mask, abstract_partition, rings_conflict, signed_area, GeometryOptions, MaskGeometry,
 };
 
-fn data_dir() -> Option<PathBuf> {
-    let p = std::env::var_os("NEUSOGA_DATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/data"))
-        });
-    if p.is_dir() {
-        Some(p)
-    } else {
-        eprintln!(
-            "skipping: data folder {} not found (set NEUSOGA_DATA)",
-            p.display()
-        );
-        None
-    }
-}
+mod common;
+use common::data_dir;
 
 /// The documented error bound of the default abstraction, px: samples of the fine contour lie
 /// within `dp_tolerance` of the hybrid polygon's segments, and the hybrid curve lies within

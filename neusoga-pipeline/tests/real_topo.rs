@@ -2,28 +2,12 @@
 //! `neusoga_pipeline::observe`, and COCO 2017 instance masks. Skips (with a printed reason) when
 //! the data folder is absent; set `NEUSOGA_DATA` to point elsewhere.
 
-use std::path::PathBuf;
-
 use ndarray::Array2;
 use neusoga_pipeline::observe::{self, CocoSelection, ObserveOptions, View};
 use neusoga_topo::{analyze, euler_number, label, Connectivity, Topology, TopologyOptions};
 
-fn data_dir() -> Option<PathBuf> {
-    let dir = std::env::var_os("NEUSOGA_DATA")
-        .map(PathBuf::from)
-        .unwrap_or_else(|| {
-            PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../shared/data"))
-        });
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!(
-            "skipping: data folder {} not found (set NEUSOGA_DATA)",
-            dir.display()
-        );
-        None
-    }
-}
+mod common;
+use common::data_dir;
 
 /// Invariants every topology of a real mask must satisfy; returns it.
 fn checked(mask: &Array2<bool>, what: &str) -> Topology {
