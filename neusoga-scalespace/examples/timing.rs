@@ -40,6 +40,21 @@ fn wobbly(n: usize) -> Vec<Point2<f64>> {
 
 fn main() {
     let opts = GeometryOptions::default();
+    // `timing profile-trace` / `timing profile-abstract`: a long loop of one step, for `perf`.
+    if let Some(what) = std::env::args().nth(1) {
+        let m = blob(1024, 1024, 1);
+        let t = thin(1024, 1024, 1);
+        for _ in 0..400 {
+            for mask in [&m, &t] {
+                if what == "profile-trace" {
+                    std::hint::black_box(trace(mask.view(), &TraceOptions::default()));
+                } else {
+                    std::hint::black_box(abstract_mask(mask.view(), &opts).ok());
+                }
+            }
+        }
+        return;
+    }
     for n in [1024usize, 4096] {
         for (name, m) in [("blob", blob(n, n, 1)), ("thin", thin(n, n, 1))] {
             let rings = trace(m.view(), &TraceOptions::default());

@@ -5,7 +5,7 @@ use ndarray::ArrayView2;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check_nonneg, check_positive, GeomError};
-use crate::refine::{choose_bases, simplify_all, Curve, CurveSource};
+use crate::refine::{settle, Curve, CurveSource};
 use crate::smooth::{fuse, resample_closed, Fusion, FusionOptions};
 use crate::trace::{trace, Connectivity, Contour, TraceOptions};
 
@@ -265,10 +265,7 @@ pub fn abstract_mask(
         });
         fusions.push(f);
     }
-    if opts.prevent_crossings {
-        choose_bases(&mut curves);
-    }
-    simplify_all(&mut curves, opts.dp_tolerance, opts.prevent_crossings);
+    settle(&mut curves, opts.dp_tolerance, opts.prevent_crossings);
     // ring index of each kept contour, for parent links
     let mut ring_of = vec![None; contours.len()];
     for (k, &ci) in kept.iter().enumerate() {

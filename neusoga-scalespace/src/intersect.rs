@@ -112,8 +112,9 @@ pub(crate) fn conflicts(polys: &[Poly<'_>]) -> Vec<((usize, usize), (usize, usiz
         .max(1e-9);
     let gx = (((x1 - x0) / cell).floor() as u64 + 1).min(1 << 31);
     let key = |x: f64, y: f64| -> u64 {
-        let cx = (((x - x0) / cell).floor().max(0.0) as u64).min(gx - 1);
-        let cy = ((y - y0) / cell).floor().max(0.0) as u64;
+        // `as` truncates and saturates: the floor of the non-negative values, 0 below
+        let cx = (((x - x0) / cell) as u64).min(gx - 1);
+        let cy = ((y - y0) / cell) as u64;
         cy * gx + cx
     };
     // (cell, poly, seg)

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::abstraction::GeometryOptions;
 use crate::error::GeomError;
-use crate::refine::{choose_bases, simplify_all, Curve, CurveSource};
+use crate::refine::{settle, Curve, CurveSource};
 use crate::smooth::{fuse, fuse_open_fixed, resample_closed, resample_open};
 use crate::trace::{DX, DY};
 
@@ -403,10 +403,7 @@ pub fn abstract_partition(
             });
         }
     }
-    if opts.prevent_crossings {
-        choose_bases(&mut curves);
-    }
-    simplify_all(&mut curves, opts.dp_tolerance, opts.prevent_crossings);
+    settle(&mut curves, opts.dp_tolerance, opts.prevent_crossings);
     let mut arcs = Vec::with_capacity(n);
     let mut arc_reports = Vec::with_capacity(n);
     let mut devs = vec![0.0; n];

@@ -48,6 +48,14 @@ impl Curve {
         let a = crate::signed_area(pts);
         a * self.sign as f64 > 0.0 && a.abs() >= self.min_area
     }
+    /// Douglas–Peucker on the current base.
+    fn simplify(&mut self, tolerance: f64) {
+        self.keep = if self.closed {
+            simplify_closed_mask(self.base(), tolerance)
+        } else {
+            simplify_open_mask(self.base(), tolerance)
+        };
+    }
     pub fn kept(&self) -> Vec<usize> {
         self.keep
             .iter()
@@ -101,20 +109,42 @@ impl Curve {
             let hi = if s + 1 < m { kept[s + 1] } else { kept[0] };
             (b[lo], b[hi])
         };
+        // control segments as (start, direction, 1/|direction|²)
+        let segs: Vec<(Point2<f64>, nalgebra::Vector2<f64>, f64)> = (0..spans)
+            .map(|s| {
+                let (a, c) = seg(s);
+                let d = c - a;
+                let l2 = d.norm_squared();
+                (a, d, if l2 > 0.0 { 1.0 / l2 } else { 0.0 })
+            })
+            .collect();
+        let dist = |p: Point2<f64>, s: usize| {
+            let (a, d, inv) = segs[s];
+            let ap = p - a;
+            let t = (ap.dot(&d) * inv).clamp(0.0, 1.0);
+            (ap - d * t).norm_squared()
+        };
+        let span_of = |i: usize| match kept.binary_search(&i) {
+            Ok(s) => s,
+            Err(0) => spans - 1,
+            Err(s) => s - 1,
+        };
         let mut worst = 0.0f64;
+        // positions mostly increase, so the span of the previous point is tried first
+        let mut cached = (usize::MAX, 0usize, 0usize); // (span, lo, hi): valid for lo <= i < hi
         for (p, &t) in pts.iter().zip(pos) {
-            let i = (t.floor().max(0.0) as usize).min(n - 1);
-            // span s with kept[s] <= i < kept[s + 1] (wrapping before kept[0])
-            let s = match kept.binary_search(&i) {
-                Ok(s) => s,
-                Err(0) => spans - 1,
-                Err(s) => s - 1,
+            let i = (t as usize).min(n - 1); // saturating: negative and NaN give 0
+            let s = if cached.0 != usize::MAX && i >= cached.1 && i < cached.2 {
+                cached.0
+            } else {
+                let s = span_of(i);
+                let hi = if s + 1 < m { kept[s + 1] } else { usize::MAX };
+                cached = (s, kept[s.min(m - 1)], hi);
+                s
             };
-            let mut best = f64::INFINITY;
-            for ds in [spans - 1, 0, 1] {
-                let (a, c) = seg(s + ds);
-                best = best.min(segment_distance_sq(*p, a, c));
-            }
+            let best = dist(*p, (s + spans - 1) % spans)
+                .min(dist(*p, s % spans))
+                .min(dist(*p, (s + 1) % spans));
             worst = worst.max(best);
         }
         worst.sqrt()
@@ -145,52 +175,39 @@ impl Curve {
     }
 }
 
-/// Picks for every curve the first candidate that is simple, correctly oriented and crosses no
-/// other chosen base (falling back level by level).
-pub(crate) fn choose_bases(curves: &mut [Curve]) {
-    loop {
-        let mut bump = vec![false; curves.len()];
-        for (i, c) in curves.iter().enumerate() {
-            if !c.last_level() && !c.area_ok(c.base()) {
-                bump[i] = true;
-            }
-        }
-        let views: Vec<Poly<'_>> = curves
-            .iter()
-            .map(|c| Poly {
-                pts: c.base(),
-                closed: c.closed,
-            })
-            .collect();
-        for ((p, _), (q, _)) in conflicts(&views) {
-            bump[p] = true;
-            bump[q] = true;
-        }
-        let mut changed = false;
-        for (c, b) in curves.iter_mut().zip(&bump) {
-            if *b && !c.last_level() {
+/// Simplifies every curve (Douglas–Peucker on its base) and, with `prevent_crossings`, makes the
+/// control polygons simple, correctly oriented and pairwise non-crossing.
+///
+/// The work is lazy: a base (hybrid, then fine, then traced curve) is only checked against other
+/// bases once its control polygon is involved in a conflict, so the dense curves of rings that
+/// never come close to each other are never compared.
+/// 1. Every curve whose base has the wrong orientation or collapsed falls back a level (O(n)).
+/// 2. Douglas–Peucker on every base.
+/// 3. Repeat until no conflict is left: collapsed or flipped control polygons split every
+///    segment; otherwise the conflicting control segments are found; curves involved for the
+///    first time have their bases checked against the bases of every curve checked so far, and
+///    a base that conflicts falls back a level (and is simplified again); the remaining
+///    conflicting segments keep the farthest point of their span.
+///
+/// Terminates: every round either falls back a level or keeps a new vertex, both bounded. The
+/// last level (the traced curve) is simple and disjoint from the other traced curves, so the
+/// splitting converges to a conflict-free result.
+pub(crate) fn settle(curves: &mut [Curve], tolerance: f64, prevent_crossings: bool) {
+    if prevent_crossings {
+        for c in curves.iter_mut() {
+            while !c.last_level() && !c.area_ok(c.base()) {
                 c.level += 1;
-                changed = true;
             }
-        }
-        if !changed {
-            return;
         }
     }
-}
-
-/// DP on every base, then splits conflicting or collapsed control segments until none is left.
-pub(crate) fn simplify_all(curves: &mut [Curve], tolerance: f64, prevent_crossings: bool) {
     for c in curves.iter_mut() {
-        c.keep = if c.closed {
-            simplify_closed_mask(c.base(), tolerance)
-        } else {
-            simplify_open_mask(c.base(), tolerance)
-        };
+        c.simplify(tolerance);
     }
     if !prevent_crossings {
         return;
     }
+    let mut checked = vec![false; curves.len()];
+    let mut checked_list: Vec<usize> = Vec::new();
     loop {
         let controls: Vec<Vec<Point2<f64>>> = curves.iter().map(|c| c.control()).collect();
         let mut progress = false;
@@ -218,6 +235,19 @@ pub(crate) fn simplify_all(curves: &mut [Curve], tolerance: f64, prevent_crossin
             if found.is_empty() {
                 return;
             }
+            let before = checked_list.len();
+            for &((p, _), (q, _)) in &found {
+                for i in [p, q] {
+                    if !checked[i] {
+                        checked[i] = true;
+                        checked_list.push(i);
+                    }
+                }
+            }
+            if checked_list.len() > before && check_bases(curves, &checked_list, tolerance) {
+                // some base fell back: recompute the control polygons first
+                continue;
+            }
             // split from the highest segment index down so earlier indices stay valid
             let mut segs: Vec<(usize, usize)> = found.iter().flat_map(|&(a, b)| [a, b]).collect();
             segs.sort_unstable();
@@ -229,5 +259,39 @@ pub(crate) fn simplify_all(curves: &mut [Curve], tolerance: f64, prevent_crossin
         if !progress {
             return;
         }
+    }
+}
+
+/// Checks the bases of the curves in `set` against each other (and themselves); every curve
+/// whose base conflicts falls back a level and is simplified again, until the bases of `set` are
+/// conflict-free or at their last level. Returns whether any curve fell back.
+fn check_bases(curves: &mut [Curve], set: &[usize], tolerance: f64) -> bool {
+    let mut fell_back = false;
+    loop {
+        let views: Vec<Poly<'_>> = set
+            .iter()
+            .map(|&i| Poly {
+                pts: curves[i].base(),
+                closed: curves[i].closed,
+            })
+            .collect();
+        let mut bump = vec![false; set.len()];
+        for ((p, _), (q, _)) in conflicts(&views) {
+            bump[p] = true;
+            bump[q] = true;
+        }
+        let mut changed = false;
+        for (k, b) in bump.iter().enumerate() {
+            let c = &mut curves[set[k]];
+            if *b && !c.last_level() {
+                c.level += 1;
+                c.simplify(tolerance);
+                changed = true;
+            }
+        }
+        if !changed {
+            return fell_back;
+        }
+        fell_back = true;
     }
 }

@@ -30,16 +30,34 @@ pub fn segment_distance_sq(p: Point2<f64>, a: Point2<f64>, b: Point2<f64>) -> f6
 /// `pts[lo % n]`–`pts[hi % n]`, with its squared distance; the first one on ties.
 pub(crate) fn farthest(pts: &[Point2<f64>], lo: usize, hi: usize) -> Option<(usize, f64)> {
     let n = pts.len();
+    if hi <= lo + 1 || n == 0 {
+        return None;
+    }
     let a = pts[lo % n];
     let b = pts[hi % n];
-    let mut best: Option<(usize, f64)> = None;
-    for i in lo + 1..hi {
-        let d = segment_distance_sq(pts[i % n], a, b);
-        if best.is_none_or(|(_, bd)| d > bd) {
-            best = Some((i, d));
+    let ab = b - a;
+    let l2 = ab.norm_squared();
+    let inv = if l2 > 0.0 { 1.0 / l2 } else { 0.0 };
+    let dist = |p: Point2<f64>| {
+        let ap = p - a;
+        let t = (ap.dot(&ab) * inv).clamp(0.0, 1.0);
+        (ap - ab * t).norm_squared()
+    };
+    let mut best = (lo + 1, -1.0f64);
+    // positions lo+1..hi, as at most two contiguous runs of the slice (no modulo per point)
+    let mut pos = lo + 1;
+    while pos < hi {
+        let start = pos % n;
+        let len = (hi - pos).min(n - start);
+        for (k, p) in pts[start..start + len].iter().enumerate() {
+            let d = dist(*p);
+            if d > best.1 {
+                best = (pos + k, d);
+            }
         }
+        pos += len;
     }
-    best
+    Some(best)
 }
 
 /// Classic DP on positions `lo..=hi` (modulo `n`) marking kept positions in `keep` (indexed by

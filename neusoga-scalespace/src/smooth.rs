@@ -159,19 +159,30 @@ pub(crate) fn conv_direct(s: &[Complex64], sigma: f64) -> Vec<Complex64> {
             .collect();
     }
     let w = half_kernel(sigma);
-    let mut ext = Vec::with_capacity(n + 2 * r);
-    ext.extend_from_slice(&s[n - r..]);
-    ext.extend_from_slice(s);
-    ext.extend_from_slice(&s[..r]);
-    (0..n)
-        .map(|i| {
-            let c = i + r;
-            let mut acc = ext[c] * w[0];
-            for (j, wj) in w.iter().enumerate().skip(1) {
-                acc += (ext[c - j] + ext[c + j]) * *wj;
-            }
-            acc
-        })
+    // Periodic extension by r samples on both sides, as separate x and y arrays so that the tap
+    // loop below runs over contiguous f64 (vectorised).
+    let m = n + 2 * r;
+    let mut xs = Vec::with_capacity(m);
+    let mut ys = Vec::with_capacity(m);
+    for c in s[n - r..].iter().chain(s).chain(&s[..r]) {
+        xs.push(c.re);
+        ys.push(c.im);
+    }
+    let mut ox: Vec<f64> = xs[r..r + n].iter().map(|v| v * w[0]).collect();
+    let mut oy: Vec<f64> = ys[r..r + n].iter().map(|v| v * w[0]).collect();
+    for (j, &wj) in w.iter().enumerate().skip(1) {
+        let (xl, xr) = (&xs[r - j..r - j + n], &xs[r + j..r + j + n]);
+        for ((o, a), b) in ox.iter_mut().zip(xl).zip(xr) {
+            *o += (a + b) * wj;
+        }
+        let (yl, yr) = (&ys[r - j..r - j + n], &ys[r + j..r + j + n]);
+        for ((o, a), b) in oy.iter_mut().zip(yl).zip(yr) {
+            *o += (a + b) * wj;
+        }
+    }
+    ox.into_iter()
+        .zip(oy)
+        .map(|(x, y)| Complex64::new(x, y))
         .collect()
 }
 
@@ -511,7 +522,7 @@ fn blend(coarse: Vec<Complex64>, fine: Vec<Complex64>, opts: &FusionOptions) -> 
     let deviation: Vec<f64> = coarse
         .iter()
         .zip(&fine)
-        .map(|(c, f)| (c - f).norm())
+        .map(|(c, f)| (c - f).norm_sqr().sqrt())
         .collect();
     let detail: Vec<bool> = deviation.iter().map(|&e| e > opts.tau).collect();
     let weight: Vec<f64> = if detail.iter().all(|&m| !m) {

@@ -90,9 +90,13 @@ pub fn trace(mask: ArrayView2<bool>, opts: &TraceOptions) -> Vec<Contour> {
     }
     let w = cols + 2;
     let mut buf = vec![0u8; w * (rows + 2)];
+    // x of every vertical boundary crack, row by row (`row_start[r]..row_start[r + 1]`), found
+    // right after each row is copied, while it is still in L1
+    let mut cracks: Vec<u32> = Vec::new();
+    let mut row_start: Vec<usize> = Vec::with_capacity(rows + 1);
     for (r, row) in mask.outer_iter().enumerate() {
-        let base = (r + 1) * w + 1;
-        let dst = &mut buf[base..base + cols];
+        let base = (r + 1) * w;
+        let dst = &mut buf[base + 1..base + 1 + cols];
         if let Some(src) = row.as_slice() {
             for (d, s) in dst.iter_mut().zip(src) {
                 *d = u8::from(*s);
@@ -102,85 +106,171 @@ pub fn trace(mask: ArrayView2<bool>, opts: &TraceOptions) -> Vec<Contour> {
                 *d = u8::from(*s);
             }
         }
+        row_start.push(cracks.len());
+        row_cracks(&buf[base..base + w], &mut cracks);
     }
-    trace_padded(&buf, rows, cols, opts.connectivity == Connectivity::Eight)
+    row_start.push(cracks.len());
+    trace_padded(
+        &mut buf,
+        rows,
+        cols,
+        &cracks,
+        &row_start,
+        opts.connectivity == Connectivity::Eight,
+    )
 }
 
-fn trace_padded(buf: &[u8], rows: usize, cols: usize, eight: bool) -> Vec<Contour> {
-    let w = cols + 2;
-    let vw = cols + 1;
-    // Ring id + 1 of every vertical crack (row r, x in 0..=cols), 0 = not yet traced.
-    let mut vid = vec![0u32; rows * vw];
-    let mut out: Vec<Contour> = Vec::new();
-    for r in 0..rows {
-        let row = &buf[(r + 1) * w..(r + 2) * w];
-        let mut last: Option<usize> = None;
-        let mut i = 0usize;
-        // Crack x = i lies between row[i] (pixel col i-1) and row[i+1] (pixel col i).
-        while i + 1 < w {
-            if i + 9 <= w {
-                let a = u64::from_le_bytes(row[i..i + 8].try_into().unwrap_or([0; 8]));
-                let b = u64::from_le_bytes(row[i + 1..i + 9].try_into().unwrap_or([0; 8]));
-                if a == b {
-                    i += 8;
-                    continue;
-                }
+/// Appends the x (0..=cols) of every foreground/background change of one padded row: crack x
+/// lies between padded pixels x and x + 1.
+fn row_cracks(row: &[u8], out: &mut Vec<u32>) {
+    let ncracks = row.len() - 1;
+    let mut i = 0usize;
+    while i < ncracks {
+        if i + 33 <= row.len() {
+            // skip 32 cracks at a time where nothing changes (the common case)
+            let chunk = &row[i..i + 33];
+            let mut any = 0u64;
+            for k in 0..4 {
+                any |= word(&chunk[8 * k..]) ^ word(&chunk[8 * k + 1..]);
             }
-            let end = (i + 8).min(w - 1);
-            while i < end {
-                let left = row[i];
-                let right = row[i + 1];
-                if left != right {
-                    let x = i;
-                    let id = vid[r * vw + x];
-                    if id != 0 {
-                        last = Some(id as usize - 1);
-                    } else {
-                        let new = out.len();
-                        let is_hole = left != 0;
-                        let parent = match last {
-                            None => None,
-                            Some(q) => {
-                                if out[q].is_hole != is_hole {
-                                    Some(q)
-                                } else {
-                                    out[q].parent
-                                }
-                            }
-                        };
-                        let depth = parent.map_or(0, |p| out[p].depth + 1);
-                        let points =
-                            follow(buf, w, vw, &mut vid, x, r, is_hole, eight, new as u32 + 1);
-                        let signed_area = crate::signed_area(&points);
-                        out.push(Contour {
-                            points,
-                            is_hole,
-                            parent,
-                            depth,
-                            signed_area,
-                        });
-                        last = Some(new);
-                    }
-                }
-                i += 1;
+            if any == 0 {
+                i += 32;
+                continue;
             }
         }
+        let n = (ncracks - i).min(8);
+        // one bit per byte (bit 8k) marks a change at crack i + k
+        let mut diff = if n == 8 {
+            word(&row[i..]) ^ word(&row[i + 1..])
+        } else {
+            let mut d = 0u64;
+            for k in 0..n {
+                d |= u64::from(row[i + k] ^ row[i + k + 1]) << (8 * k);
+            }
+            d
+        };
+        while diff != 0 {
+            out.push((i + (diff.trailing_zeros() / 8) as usize) as u32);
+            diff &= diff - 1;
+        }
+        i += n;
     }
+}
+
+/// Bit 0 of a padded pixel: foreground. Bit 1: the vertical crack on the pixel's left side has
+/// been traced.
+const FG: u8 = 1;
+const LEFT_TRACED: u8 = 2;
+
+/// The first 8 bytes of `b` as a little-endian word (`b` has at least 8).
+#[inline(always)]
+fn word(b: &[u8]) -> u64 {
+    let mut a = [0u8; 8];
+    a.copy_from_slice(&b[..8]);
+    u64::from_le_bytes(a)
+}
+
+fn trace_padded(
+    buf: &mut [u8],
+    rows: usize,
+    cols: usize,
+    cracks: &[u32],
+    row_start: &[usize],
+    eight: bool,
+) -> Vec<Contour> {
+    let w = cols + 2;
+    let mut out: Vec<Contour> = Vec::new();
+    // For every ring after the first on its row: (row, x of the nearest crack to its left, ring).
+    // The ring owning that crack decides the parent (resolved after the scan, so that no
+    // per-crack ring id has to be stored).
+    let mut queries: Vec<(u32, u32, u32)> = Vec::new();
+    for r in 0..rows {
+        let base = (r + 1) * w;
+        let mut last: Option<u32> = None;
+        for &x in &cracks[row_start[r]..row_start[r + 1]] {
+            let right = buf[base + x as usize + 1];
+            if right & LEFT_TRACED == 0 {
+                let new = out.len();
+                let is_hole = right & FG == 0;
+                if let Some(l) = last {
+                    queries.push((r as u32, l, new as u32));
+                }
+                let points = follow(buf, w, x as usize, r, is_hole, eight);
+                let signed_area = crate::signed_area(&points);
+                out.push(Contour {
+                    points,
+                    is_hole,
+                    parent: None,
+                    depth: 0,
+                    signed_area,
+                });
+            }
+            last = Some(x);
+        }
+    }
+    resolve_hierarchy(&mut out, queries);
     out
 }
 
+/// Parents and depths from the recorded (row, crack, ring) queries: the ring owning the crack
+/// just left of a ring's first crack encloses it (if the kinds differ) or shares its parent.
+fn resolve_hierarchy(out: &mut [Contour], mut queries: Vec<(u32, u32, u32)>) {
+    if queries.is_empty() {
+        return;
+    }
+    queries.sort_unstable();
+    let rows = queries.last().map_or(0, |q| q.0 as usize + 1);
+    let mut query_row = vec![false; rows];
+    for q in &queries {
+        query_row[q.0 as usize] = true;
+    }
+    let last_ring = queries.iter().map(|q| q.2).max().unwrap_or(0) as usize;
+    let mut owner = vec![u32::MAX; out.len()];
+    for (q, c) in out.iter().enumerate().take(last_ring) {
+        for p in &c.points {
+            // vertical crack mid-points: integer x, y = row + 1/2 (both exact in f64)
+            let x = p.x as u32;
+            if x as f64 != p.x {
+                continue;
+            }
+            let row = (p.y - 0.5) as usize;
+            if row >= rows || !query_row[row] {
+                continue;
+            }
+            let key = (row as u32, x);
+            let lo = queries.partition_point(|e| (e.0, e.1) < key);
+            for e in &queries[lo..] {
+                if (e.0, e.1) != key {
+                    break;
+                }
+                owner[e.2 as usize] = q as u32;
+            }
+        }
+    }
+    for k in 0..out.len() {
+        let q = owner[k];
+        if q == u32::MAX {
+            continue;
+        }
+        let q = q as usize;
+        let parent = if out[q].is_hole != out[k].is_hole {
+            Some(q)
+        } else {
+            out[q].parent
+        };
+        out[k].parent = parent;
+        out[k].depth = parent.map_or(0, |p| out[p].depth + 1);
+    }
+}
+
 /// Follows one ring from the vertical crack at (row `r`, x), marking its vertical cracks.
-#[allow(clippy::too_many_arguments)]
 fn follow(
-    buf: &[u8],
+    buf: &mut [u8],
     w: usize,
-    vw: usize,
-    vid: &mut [u32],
     x0: usize,
     r: usize,
     is_hole: bool,
     eight: bool,
-    mark: u32,
 ) -> Vec<Point2<f64>> {
     // Foreground on the left: fg right of the crack -> travel N from the corner below; fg on the
     // left of the crack -> travel S from the corner above.
@@ -190,13 +280,16 @@ fn follow(
         (x0 as i64, r as i64 + 1, 3usize)
     };
     let (mut x, mut y, mut d) = (sx, sy, sd);
-    let mut pts = Vec::new();
+    let mut pts = Vec::with_capacity(64);
     let wi = w as i64;
+    // Branches rather than lookup tables: along straight runs they predict well and let the next
+    // step start before the pixel loads of this one complete.
     loop {
-        // Traverse the crack from (x, y) in direction d.
+        // Traverse the crack from (x, y) in direction d; a vertical crack at x on row yy is the
+        // left side of padded pixel (yy + 1, x + 1).
         match d {
-            1 => vid[y as usize * vw + x as usize] = mark,
-            3 => vid[(y - 1) as usize * vw + x as usize] = mark,
+            1 => buf[((y + 1) * wi + x + 1) as usize] |= LEFT_TRACED,
+            3 => buf[(y * wi + x + 1) as usize] |= LEFT_TRACED,
             _ => {}
         }
         pts.push(Point2::new(
@@ -212,8 +305,8 @@ fn follow(
             2 => (base, base + wi),
             _ => (base + 1, base),
         };
-        let fl = buf[al as usize] != 0;
-        let fr = buf[ar as usize] != 0;
+        let fl = buf[al as usize] & FG != 0;
+        let fr = buf[ar as usize] & FG != 0;
         d = if eight {
             if fr {
                 (d + 3) & 3

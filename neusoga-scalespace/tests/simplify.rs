@@ -4,7 +4,7 @@ use nalgebra::Point2;
 use ndarray::Array2;
 use neusoga_scalespace::{
     abstract_mask, rings_conflict, segment_distance_sq, signed_area, simplify_closed,
-    simplify_open, GeometryOptions,
+    simplify_open, CurveSource, GeometryOptions,
 };
 use proptest::prelude::*;
 
@@ -145,6 +145,7 @@ fn adversarial() -> Vec<Array2<bool>> {
 
 #[test]
 fn adversarial_inputs_give_simple_disjoint_rings() {
+    let mut fallbacks = 0;
     for (i, m) in adversarial().iter().enumerate() {
         for opts in [
             GeometryOptions::default(),
@@ -160,8 +161,18 @@ fn adversarial_inputs_give_simple_disjoint_rings() {
         ] {
             eprintln!("adversarial mask {i}");
             check_mask(m, &opts);
+            let g = abstract_mask(m.view(), &opts).unwrap();
+            fallbacks += g
+                .reports
+                .iter()
+                .filter(|r| r.source != CurveSource::Hybrid)
+                .count();
         }
     }
+    // the lazy base checks must actually engage on these inputs (smoothing makes some hybrid
+    // curves cross or collapse), not only the vertex insertion
+    eprintln!("{fallbacks} rings fell back from the hybrid curve");
+    assert!(fallbacks > 0);
 }
 
 fn mask_strategy() -> impl Strategy<Value = Array2<bool>> {
