@@ -157,8 +157,16 @@ pub(crate) fn check_distance(
             found_cols: d.ncols(),
         });
     }
-    for ((row, col), &value) in d.indexed_iter() {
-        if !value.is_finite() || value < 0.0 {
+    let bad = |v: &f32| !(*v >= 0.0 && *v < f32::INFINITY);
+    // a flat, branch-free scan first (the common, valid case); indices only for the error
+    let any_bad = match d.as_slice() {
+        Some(s) => s
+            .chunks(4096)
+            .any(|c| c.iter().fold(false, |acc, v| acc | bad(v))),
+        None => d.iter().any(bad),
+    };
+    if any_bad {
+        if let Some(((row, col), &value)) = d.indexed_iter().find(|(_, v)| bad(v)) {
             return Err(PerceptError::InvalidDistance { row, col, value });
         }
     }
@@ -233,18 +241,18 @@ pub fn is_partition(parts: &[Part], mask: ArrayView2<'_, bool>) -> bool {
     if parts.iter().any(|p| p.mask.dim() != mask.dim()) {
         return false;
     }
+    if let [only] = parts {
+        return only.mask.view() == mask;
+    }
     let mut count = Array2::<u8>::zeros(mask.dim());
     for p in parts {
-        for (c, &b) in count.iter_mut().zip(p.mask.iter()) {
-            if b {
-                *c = c.saturating_add(1);
-            }
-        }
+        ndarray::Zip::from(&mut count)
+            .and(&p.mask)
+            .for_each(|c, &b| *c = c.saturating_add(u8::from(b)));
     }
-    count
-        .iter()
-        .zip(mask.iter())
-        .all(|(&c, &m)| c == u8::from(m))
+    ndarray::Zip::from(&count)
+        .and(mask)
+        .all(|&c, &m| c == u8::from(m))
 }
 
 /// A segmentation backend: turns a [`Scene`] into parts.
