@@ -1,4 +1,5 @@
-//! Pipeline benchmarks: a 1024² mask to a model (no artifacts, no metrics), for a filled blob
+//! Pipeline benchmarks: a 1024² mask to a model (no artifacts, no metrics, no field raster:
+//! `PipelineOptions { metrics: false, field: false }`), for a filled blob
 //! and for thin strokes, plus a per-stage breakdown (medians of the pipeline's own timings,
 //! printed before the criterion runs).
 //!
@@ -48,6 +49,7 @@ fn strokes(n: usize) -> Array2<bool> {
 fn options() -> PipelineOptions {
     PipelineOptions {
         metrics: false,
+        field: false,
         ..PipelineOptions::default()
     }
 }

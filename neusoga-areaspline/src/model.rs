@@ -459,6 +459,15 @@ impl ModelField {
         }
         Ok(acc)
     }
+
+    /// `{value ≥ level}` on `grid`: [`AreaSpline::sample_mask`] for a sum (one merged spline),
+    /// otherwise the thresholded [`ModelField::sample`].
+    pub fn sample_mask(&self, grid: &Grid, level: f64) -> Result<Array2<bool>, SplineError> {
+        match (&self.op, self.parts.as_slice()) {
+            (None, [only]) => only.sample_mask(grid, level),
+            _ => Ok(self.sample(grid)?.mapv(|g| g >= level)),
+        }
+    }
 }
 
 impl Field for ModelField {

@@ -681,6 +681,201 @@ impl AreaSpline {
         self.sample_with_stats(grid).map(|(a, _)| a)
     }
 
+    /// The super-level set `{G ≥ level}` on `grid`, as a mask indexed `[row, col]`: equal to
+    /// `self.sample(grid)?.mapv(|g| g >= level)`, but `G` is evaluated only at the samples whose
+    /// L∞ distance to an edge is below δ*, the half-width at which the kernel's mass in the
+    /// square `[−δ*, δ*]²` exceeds `max(level, 1 − level)`. Every other sample is decided by
+    /// the winding number `w` of the rings at it: the square around it lies entirely inside
+    /// (`w = 1`, so `G ≥ mass > level`) or entirely outside (`w = 0`, `G ≤ 1 − mass < level`).
+    /// For the cubic kernel at level 1/2, δ* ≈ 0.3 R, so about a third of the band that
+    /// [`AreaSpline::sample`] evaluates, and no `f64` raster is allocated.
+    ///
+    /// Precondition for the shortcut: the winding number is 0 or 1 everywhere, as for simple,
+    /// pairwise non-crossing rings with holes inside their outer ring (the output of
+    /// `neusoga-scalespace`). If a sample has another winding number, or `level` is not in
+    /// (0, 1), the mask is computed by thresholding [`AreaSpline::sample`] instead, so the
+    /// result is exact in every case where the winding is 0 or 1 at every point within R of
+    /// a decided sample.
+    ///
+    /// ```
+    /// use nalgebra::Point2;
+    /// use neusoga_areaspline::{AreaSpline, Grid, Kernel};
+    /// let square = vec![Point2::new(4.0, 4.0), Point2::new(28.0, 4.0),
+    ///                   Point2::new(28.0, 28.0), Point2::new(4.0, 28.0)];
+    /// let s = AreaSpline::new(vec![square], Kernel::new(3, 1.0).unwrap()).unwrap();
+    /// let grid = Grid::pixel_centers(32, 32);
+    /// let mask = s.sample_mask(&grid, 0.5).unwrap();
+    /// assert_eq!(mask, s.sample(&grid).unwrap().mapv(|g| g >= 0.5));
+    /// ```
+    pub fn sample_mask(&self, grid: &Grid, level: f64) -> Result<Array2<bool>, SplineError> {
+        grid.validate()?;
+        let k = &*self.kernel.b;
+        let (rows, cols) = (grid.rows, grid.cols);
+        let target = level.max(1.0 - level);
+        let mass = |d: f64| {
+            let m = k.c(d) - k.c(-d);
+            m * m
+        };
+        if !(level > 0.0 && level < 1.0 && mass(k.radius) > target) {
+            return Ok(self.sample(grid)?.mapv(|g| g >= level));
+        }
+        // smallest δ with mass(δ) > target, by bisection, then a safety margin
+        let (mut lo, mut hi) = (0.0f64, k.radius);
+        for _ in 0..80 {
+            let mid = 0.5 * (lo + hi);
+            if mass(mid) > target {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        let delta = hi * (1.0 + 1e-9) + 1e-12 * k.radius;
+        let mut out = vec![false; rows * cols];
+        const BAND: usize = 16;
+        let band_len = BAND * cols;
+        let work = |(bi, chunk): (usize, &mut [bool])| -> bool {
+            let r0 = bi * BAND;
+            let nr = chunk.len() / cols;
+            self.mask_band(grid, r0, nr, level, delta, chunk)
+        };
+        #[cfg(feature = "parallel")]
+        let ok = {
+            use rayon::prelude::*;
+            out.par_chunks_mut(band_len).enumerate().all(work)
+        };
+        #[cfg(not(feature = "parallel"))]
+        let ok = out.chunks_mut(band_len).enumerate().all(work);
+        if !ok {
+            // a winding number other than 0 or 1: no shortcut
+            return Ok(self.sample(grid)?.mapv(|g| g >= level));
+        }
+        Array2::from_shape_vec((rows, cols), out).map_err(|_| too_large(grid))
+    }
+
+    /// Rows `r0 .. r0 + nr` of [`AreaSpline::sample_mask`]; `false` if a decided sample has a
+    /// winding number other than 0 or 1.
+    fn mask_band(
+        &self,
+        grid: &Grid,
+        r0: usize,
+        nr: usize,
+        level: f64,
+        delta: f64,
+        out: &mut [bool],
+    ) -> bool {
+        let k = &*self.kernel.b;
+        let r = k.radius;
+        let cols = grid.cols;
+        let n = nr * cols;
+        // 1. samples within δ (L∞) of an edge: the Minkowski sum of the edge and the square
+        let mut near = vec![false; n];
+        let col_range = |x_lo: f64, x_hi: f64| -> (usize, usize) {
+            let c0 = ((x_lo - grid.x0) / grid.dx).ceil().max(0.0);
+            let c1 = ((x_hi - grid.x0) / grid.dx).floor() + 1.0;
+            (
+                c0.min(cols as f64) as usize,
+                c1.clamp(0.0, cols as f64) as usize,
+            )
+        };
+        let row_range = |y_lo: f64, y_hi: f64| -> (usize, usize) {
+            let a = ((y_lo - grid.y0) / grid.dy).ceil().max(r0 as f64);
+            let b = (((y_hi - grid.y0) / grid.dy).floor() + 1.0).min((r0 + nr) as f64);
+            (a as usize, (b.max(a)) as usize)
+        };
+        let (yb0, yb1) = (grid.y(r0), grid.y(r0 + nr - 1));
+        for e in &self.edges {
+            let (ya, yb) = (e.a[1], e.b[1]);
+            if yb + delta < yb0 || ya - delta > yb1 {
+                continue;
+            }
+            let (ra, rb) = row_range(ya - delta, yb + delta);
+            for row in ra..rb {
+                let y = grid.y(row);
+                let (x_lo, x_hi) = if e.e2 > 0.0 {
+                    let t0 = (y - delta).max(ya);
+                    let t1 = (y + delta).min(yb);
+                    let xa = e.a[0] + e.m * (t0 - ya);
+                    let xb = e.a[0] + e.m * (t1 - ya);
+                    (xa.min(xb), xa.max(xb))
+                } else {
+                    (e.xmin, e.xmax)
+                };
+                let (c0, c1) = col_range(x_lo - delta, x_hi + delta);
+                let base = (row - r0) * cols;
+                for v in &mut near[base + c0.min(c1)..base + c1] {
+                    *v = true;
+                }
+            }
+        }
+        // 2. G at the near samples (as in `sample_band`, skipping the others) and the winding
+        //    number at all samples (−w for every crossing edge to the left: the R → 0 limit of
+        //    the far-left constant)
+        let mut value = vec![0.0f64; n];
+        let mut carry = vec![0.0f64; n];
+        let mut wind = vec![0i32; n];
+        for e in &self.edges {
+            if !(e.e2 > 0.0) {
+                continue;
+            }
+            if e.b[1] + r < yb0 || e.a[1] - r > yb1 {
+                continue;
+            }
+            // winding: rows with a.y <= y < b.y, first sample strictly right of the crossing
+            let wi = e.w as i32;
+            let (wa, wb) = row_range(e.a[1], e.b[1]);
+            for row in wa..wb {
+                let y = grid.y(row);
+                if !(y >= e.a[1] && y < e.b[1]) {
+                    continue;
+                }
+                let xc = e.a[0] + e.m * (y - e.a[1]);
+                let mut c =
+                    (((xc - grid.x0) / grid.dx).floor() + 1.0).clamp(0.0, cols as f64) as usize;
+                while c > 0 && grid.x(c - 1) > xc {
+                    c -= 1;
+                }
+                while c < cols && grid.x(c) <= xc {
+                    c += 1;
+                }
+                if c < cols {
+                    wind[(row - r0) * cols + c] -= wi;
+                }
+            }
+            edge_rows(k, e, grid, r0, nr, |row, ctx, c_lo, c_far| {
+                let base = (row - r0) * cols;
+                let vrow = &mut value[base..base + cols];
+                let nrow = &near[base..base + cols];
+                for c in c_lo..c_far {
+                    if nrow[c] {
+                        vrow[c] += e.w * ctx.value(k, e, grid.x(c) - e.a[0]);
+                    }
+                }
+                if c_far < cols && ctx.far != 0.0 {
+                    carry[base + c_far] += e.w * ctx.far;
+                }
+            });
+        }
+        for i in 0..nr {
+            let base = i * cols;
+            let mut acc = 0.0;
+            let mut w = 0i32;
+            for c in 0..cols {
+                acc += carry[base + c];
+                w += wind[base + c];
+                out[base + c] = if near[base + c] {
+                    value[base + c] + acc >= level
+                } else {
+                    match w {
+                        0 => false,
+                        1 => true,
+                        _ => return false,
+                    }
+                };
+            }
+        }
+        true
+    }
+
     /// [`AreaSpline::sample`] plus counters of the work done.
     pub fn sample_with_stats(
         &self,
@@ -711,15 +906,7 @@ impl AreaSpline {
             total.direct_evaluations += s.direct_evaluations;
             total.row_carries += s.row_carries;
         }
-        let arr = Array2::from_shape_vec((rows, cols), buf).map_err(|_| SplineError::Grid {
-            reason: "the grid is too large",
-            x0: grid.x0,
-            y0: grid.y0,
-            dx: grid.dx,
-            dy: grid.dy,
-            cols,
-            rows,
-        })?;
+        let arr = Array2::from_shape_vec((rows, cols), buf).map_err(|_| too_large(grid))?;
         Ok((arr, total))
     }
 
@@ -740,39 +927,18 @@ impl AreaSpline {
             if e.b[1] + r < yb0 || e.a[1] - r > yb1 {
                 continue;
             }
-            let lo = (((e.a[1] - r - grid.y0) / grid.dy).floor() - 1.0).max(r0 as f64);
-            let hi = (((e.b[1] + r - grid.y0) / grid.dy).ceil() + 1.0).min((r0 + nr - 1) as f64);
-            if !(lo <= hi) {
-                continue;
-            }
-            for row in lo as usize..=hi as usize {
-                let beta = grid.y(row) - e.a[1];
-                let Some(ctx) = RowCtx::new(k, e, beta) else {
-                    continue;
-                };
-                let alpha_of = |c: usize| grid.x(c) - e.a[0];
-                // first column that is not far-right, first column that is far-left
-                let (ox0, ox1) = ctx.xs(e, 0.0);
-                let off_min = ox0.min(ox1);
-                let off_max = ox0.max(ox1);
-                let c_lo = first_col(cols, (e.a[0] - r - off_max - grid.x0) / grid.dx, |c| {
-                    !ctx.is_far_right(e, alpha_of(c), r)
-                });
-                let c_far = first_col(cols, (e.a[0] + r - off_min - grid.x0) / grid.dx, |c| {
-                    ctx.is_far_left(e, alpha_of(c), r)
-                })
-                .max(c_lo);
+            edge_rows(k, e, grid, r0, nr, |row, ctx, c_lo, c_far| {
                 let base = (row - r0) * cols;
                 let orow = &mut out[base..base + cols];
                 for c in c_lo..c_far {
-                    orow[c] += e.w * ctx.value(k, e, alpha_of(c));
+                    orow[c] += e.w * ctx.value(k, e, grid.x(c) - e.a[0]);
                 }
                 stats.direct_evaluations += c_far - c_lo;
                 if c_far < cols && ctx.far != 0.0 {
                     carry[base + c_far] += e.w * ctx.far;
                     stats.row_carries += 1;
                 }
-            }
+            });
         }
         for i in 0..nr {
             let base = i * cols;
@@ -792,6 +958,59 @@ impl AreaSpline {
             let e = &self.edges[i as usize];
             f(e, p.x - e.a[0], p.y - e.a[1]);
         }
+    }
+}
+
+/// The error for a grid whose sample count overflows an array.
+fn too_large(grid: &Grid) -> SplineError {
+    SplineError::Grid {
+        reason: "the grid is too large",
+        x0: grid.x0,
+        y0: grid.y0,
+        dx: grid.dx,
+        dy: grid.dy,
+        cols: grid.cols,
+        rows: grid.rows,
+    }
+}
+
+/// For every row of the band `r0 .. r0 + nr` where the non-horizontal edge `e` meets the kernel
+/// window: `f(row, context, c_lo, c_far)`, where columns `c_lo .. c_far` need the direct
+/// evaluation and columns from `c_far` on receive the exact far-left constant `context.far`.
+#[inline]
+fn edge_rows(
+    k: &Bspline1,
+    e: &Edge,
+    grid: &Grid,
+    r0: usize,
+    nr: usize,
+    mut f: impl FnMut(usize, &RowCtx, usize, usize),
+) {
+    let r = k.radius;
+    let cols = grid.cols;
+    let lo = (((e.a[1] - r - grid.y0) / grid.dy).floor() - 1.0).max(r0 as f64);
+    let hi = (((e.b[1] + r - grid.y0) / grid.dy).ceil() + 1.0).min((r0 + nr - 1) as f64);
+    if !(lo <= hi) {
+        return;
+    }
+    for row in lo as usize..=hi as usize {
+        let beta = grid.y(row) - e.a[1];
+        let Some(ctx) = RowCtx::new(k, e, beta) else {
+            continue;
+        };
+        let alpha_of = |c: usize| grid.x(c) - e.a[0];
+        // first column that is not far-right, first column that is far-left
+        let (ox0, ox1) = ctx.xs(e, 0.0);
+        let off_min = ox0.min(ox1);
+        let off_max = ox0.max(ox1);
+        let c_lo = first_col(cols, (e.a[0] - r - off_max - grid.x0) / grid.dx, |c| {
+            !ctx.is_far_right(e, alpha_of(c), r)
+        });
+        let c_far = first_col(cols, (e.a[0] + r - off_min - grid.x0) / grid.dx, |c| {
+            ctx.is_far_left(e, alpha_of(c), r)
+        })
+        .max(c_lo);
+        f(row, &ctx, c_lo, c_far);
     }
 }
 

@@ -19,9 +19,13 @@
 //! * [`Preset::Paper`]: the paper's σ_c = 6, σ_f = 1.5, σ_w = 3 scaled by size / 512, τ = 2,
 //!   ε_DP = 0.8 px; the kernel radius by the same rule with E = 1 px.
 //!
-//! After synthesis the Betti numbers of `{G ≥ 1/2}` are compared with the observation's; while
-//! they differ and R is above the floor, R is multiplied by [`PipelineOptions::radius_step`] and
-//! the field recomputed. The report says which R was chosen and why.
+//! After synthesis the Betti numbers of `{G ≥ 1/2}` (computed with
+//! [`neusoga_areaspline::AreaSpline::sample_mask`], which evaluates G only near the control
+//! polygons) are compared with the observation's. If they differ, the candidates
+//! R₀·[`PipelineOptions::radius_step`]^k down to [`PipelineOptions::min_radius`] are searched by
+//! bisection over k for the first (largest) radius that keeps them: the floor is tried second,
+//! and if even the floor loses features it is kept and the losses are reported. The report says
+//! which radii were tried, which was chosen and why.
 //!
 //! # Composition of parts
 //!
@@ -126,6 +130,10 @@ pub struct PipelineOptions {
     pub geometry: Option<GeometryOptions>,
     /// Compute the boundary curve and the metrics. Default `true`.
     pub metrics: bool,
+    /// Sample G at every pixel centre into [`Abstraction::field`] (for `field.npy` and the
+    /// stage panels). Default `true`; with `false` the field is a 0 × 0 array and the symbol
+    /// stage costs only the Betti checks on `{G ≥ 1/2}`.
+    pub field: bool,
 }
 
 impl Default for PipelineOptions {
@@ -141,6 +149,7 @@ impl Default for PipelineOptions {
             overlap: Overlap::SmoothUnion,
             geometry: None,
             metrics: true,
+            field: true,
         }
     }
 }
@@ -231,8 +240,10 @@ pub struct Timings {
     pub segmentation: f64,
     /// Geometry (tracing, fusion, simplification).
     pub geometry: f64,
-    /// Symbol: area splines and the field raster, including Betti-check iterations.
+    /// Symbol: area splines and `{G ≥ 1/2}`, including Betti-check iterations.
     pub symbol: f64,
+    /// The field raster G at pixel centres (0 when [`PipelineOptions::field`] is off).
+    pub field: f64,
     /// Boundary curve F = 0.
     pub level_set: f64,
     /// Metrics.
@@ -258,7 +269,8 @@ pub struct KernelChoice {
     pub radius_from_features: Option<f64>,
     /// The first radius tried.
     pub initial_radius: f64,
-    /// Radii tried by the Betti check, in order (the last one is the result).
+    /// Radii tried by the Betti check, in the order tried (bisection: not necessarily
+    /// decreasing; the chosen one is [`KernelChoice::radius`]).
     pub tried: Vec<f64>,
     /// Why this radius.
     pub reason: String,
@@ -335,8 +347,12 @@ pub struct Abstraction {
     pub model: Model,
     /// How the parts compose.
     pub composition: CompositionMode,
-    /// Field G sampled at pixel centres, `[row, col]`.
+    /// Field G sampled at pixel centres, `[row, col]` (0 × 0 when [`PipelineOptions::field`]
+    /// is off).
     pub field: Array2<f64>,
+    /// `{G ≥ 1/2}` at pixel centres, `[row, col]`: the model's mask (what the Betti check and
+    /// the IoU use).
+    pub model_mask: Array2<bool>,
     /// The boundary F = 0 (closed rings, pixel coordinates); empty without metrics.
     pub boundary: Vec<Vec<Point2<f64>>>,
     /// The kernel.
@@ -571,31 +587,68 @@ impl Pipeline {
         // The topology the control polygons can carry: the observation's, less the rings that
         // stage G dropped (reported in `lost`); reducing R cannot bring those back.
         let target = achievable_betti(betti_obs, &geometry);
-        let mut radius = initial;
-        let mut tried = Vec::new();
-        let (model, field, kernel) = loop {
-            tried.push(radius);
-            let kernel = Kernel::from_radius(d, radius)?;
-            let model = build_model(
-                &part_rings,
-                &kernel,
-                composition,
-                cols,
-                rows,
-                Some(&obs.frame),
-            );
-            let field = compose_raster(&model, &grid)?;
-            let ok = !self.options.betti_check || {
-                let model_mask = metrics::threshold(&field, LEVEL);
-                betti_numbers(model_mask.view(), conn) == target
-            };
-            let next = radius * self.options.radius_step;
-            if ok || radius <= self.options.min_radius * (1.0 + 1e-12) {
-                break (model, field, kernel);
+        // Candidate radii R₀·step^k down to the floor; the Betti check picks the first (largest)
+        // that keeps the topology by bisection over k: R₀ first, then the floor, then halving
+        // the index interval (2 + ⌈log₂ K⌉ syntheses instead of K + 1).
+        let floor = self.options.min_radius;
+        let mut radii = vec![initial];
+        if self.options.betti_check {
+            while let Some(&last) = radii.last().filter(|&&r| r > floor * (1.0 + 1e-12)) {
+                radii.push((last * self.options.radius_step).max(floor));
             }
-            radius = next.max(self.options.min_radius);
+        }
+        let mut tried = Vec::new();
+        let mut synthesise =
+            |k: usize| -> Result<(Model, Array2<bool>, Kernel, bool), PipelineError> {
+                let radius = radii[k];
+                tried.push(radius);
+                let kernel = Kernel::from_radius(d, radius)?;
+                let model = build_model(
+                    &part_rings,
+                    &kernel,
+                    composition,
+                    cols,
+                    rows,
+                    Some(&obs.frame),
+                );
+                // {G ≥ 1/2} directly: G is evaluated only near the control polygons
+                let model_mask = model.field()?.sample_mask(&grid, LEVEL)?;
+                let ok =
+                    !self.options.betti_check || betti_numbers(model_mask.view(), conn) == target;
+                Ok((model, model_mask, kernel, ok))
+            };
+        let first = synthesise(0)?;
+        let last_k = radii.len() - 1;
+        let (model, model_mask, kernel) = if first.3 || last_k == 0 {
+            (first.0, first.1, first.2)
+        } else {
+            let at_floor = synthesise(last_k)?;
+            if !at_floor.3 {
+                // no radius keeps the topology: the floor loses the least (reported in `lost`)
+                (at_floor.0, at_floor.1, at_floor.2)
+            } else {
+                let (mut lo, mut hi, mut best) = (0usize, last_k, at_floor);
+                while hi - lo > 1 {
+                    let mid = (lo + hi) / 2;
+                    let r = synthesise(mid)?;
+                    if r.3 {
+                        hi = mid;
+                        best = r;
+                    } else {
+                        lo = mid;
+                    }
+                }
+                (best.0, best.1, best.2)
+            }
         };
         timings.symbol = ms(t);
+        let t = Instant::now();
+        let field = if self.options.field {
+            compose_raster(&model, &grid)?
+        } else {
+            Array2::zeros((0, 0))
+        };
+        timings.field = ms(t);
         let reason = match (self.options.radius, from_error, from_features) {
             (Some(r), _, _) => format!("given: R = {r}"),
             (None, Some(re), Some(rf)) => {
@@ -610,8 +663,10 @@ impl Pipeline {
                 };
                 if tried.len() > 1 {
                     s.push_str(&format!(
-                        "; reduced {} time(s) by the Betti check to R = {:.3}",
-                        tried.len() - 1,
+                        "; the Betti check tried {} radii (bisection over R·{}^k down to {}) and chose R = {:.3}",
+                        tried.len(),
+                        self.options.radius_step,
+                        self.options.min_radius,
                         kernel.radius()
                     ));
                 }
@@ -639,7 +694,6 @@ impl Pipeline {
             boundary = boundary_curve(&model, rows, cols)?;
             timings.level_set = ms(t);
             let t = Instant::now();
-            let model_mask = metrics::threshold(&field, LEVEL);
             let betti_model = betti_numbers(model_mask.view(), conn);
             let dist = metrics::curve_distance(mask.view(), &boundary);
             let control_points: usize = part_rings.iter().flatten().map(Vec::len).sum();
@@ -671,6 +725,7 @@ impl Pipeline {
             + timings.segmentation
             + timings.geometry
             + timings.symbol
+            + timings.field
             + timings.level_set
             + timings.metrics;
         Ok(Abstraction {
@@ -685,6 +740,7 @@ impl Pipeline {
             model,
             composition,
             field,
+            model_mask,
             boundary,
             kernel: kernel_choice,
             parameters: params,

@@ -72,6 +72,33 @@ fn demo_shapes_are_reproduced() {
     }
 }
 
+/// The model mask from the Betti check (`sample_mask`, G evaluated only near the polygons) is
+/// exactly the thresholded field raster, and turning the raster off changes nothing else.
+#[test]
+fn model_mask_is_the_thresholded_field() {
+    for obs in demo::demo_observations(192).unwrap() {
+        let a = Pipeline::new(PipelineOptions::default()).run(&obs).unwrap();
+        assert_eq!(a.field.dim(), a.model_mask.dim());
+        let thresholded = a.field.mapv(|g| g >= 0.5);
+        let differ = thresholded
+            .iter()
+            .zip(a.model_mask.iter())
+            .filter(|(x, y)| x != y)
+            .count();
+        assert_eq!(differ, 0, "{}: {differ} pixels differ", obs.source);
+        let b = Pipeline::new(PipelineOptions {
+            field: false,
+            ..Default::default()
+        })
+        .run(&obs)
+        .unwrap();
+        assert_eq!(b.field.dim(), (0, 0));
+        assert_eq!(b.model_mask, a.model_mask);
+        assert_eq!(b.kernel, a.kernel);
+        assert_eq!(b.metrics, a.metrics);
+    }
+}
+
 #[test]
 fn paper_preset_is_close() {
     let obs = &demo::demo_observations(256).unwrap()[0];

@@ -1,0 +1,93 @@
+//! `AreaSpline::sample_mask` against thresholding the full raster.
+
+use nalgebra::Point2;
+use neusoga_areaspline::{AreaSpline, Grid, Kernel};
+use proptest::prelude::*;
+
+/// A star-shaped simple ring around (cx, cy), counter-clockwise in y-down pixel coordinates
+/// when `outer` (positive shoelace area), clockwise otherwise.
+fn star(cx: f64, cy: f64, radii: &[f64], outer: bool) -> Vec<Point2<f64>> {
+    let n = radii.len();
+    let mut v: Vec<Point2<f64>> = radii
+        .iter()
+        .enumerate()
+        .map(|(i, r)| {
+            let t = i as f64 / n as f64 * std::f64::consts::TAU;
+            Point2::new(cx + r * t.cos(), cy + r * t.sin())
+        })
+        .collect();
+    if !outer {
+        v.reverse();
+    }
+    v
+}
+
+fn check(rings: Vec<Vec<Point2<f64>>>, d: usize, h: f64, grid: &Grid, level: f64) {
+    let s = AreaSpline::new(rings, Kernel::new(d, h).unwrap()).unwrap();
+    let fast = s.sample_mask(grid, level).unwrap();
+    let slow = s.sample(grid).unwrap().mapv(|g| g >= level);
+    let diff = fast.iter().zip(slow.iter()).filter(|(a, b)| a != b).count();
+    assert_eq!(diff, 0, "d={d} h={h} level={level}: {diff} samples differ");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+    /// Outer stars with a hole, thin necks included (radii down to 2 px, kernels up to 3 px),
+    /// on unit and non-unit grids, every degree, levels around 1/2.
+    #[test]
+    fn equals_thresholded_raster(
+        outer in prop::collection::vec(6.0f64..30.0, 5..40),
+        hole in prop::collection::vec(0.5f64..4.0, 3..12),
+        d in 0usize..=4,
+        h in 0.2f64..3.0,
+        level in 0.2f64..0.8,
+        dx in 0.4f64..1.5,
+        with_hole in any::<bool>(),
+    ) {
+        let mut rings = vec![star(32.0, 32.0, &outer, true)];
+        if with_hole {
+            rings.push(star(32.0, 32.0, &hole, false));
+        }
+        let n = (64.0 / dx) as usize;
+        let grid = Grid::new(0.3, 0.1, dx, dx * 0.9, n, n);
+        check(rings, d, h, &grid, level);
+    }
+}
+
+#[test]
+fn thin_strokes_and_touching_squares() {
+    // 1-px gaps and 1-px bars: everything near the boundary, the winding shortcut elsewhere
+    let mut rings = Vec::new();
+    for i in 0..8 {
+        let x = 4.0 + i as f64 * 3.0;
+        rings.push(vec![
+            Point2::new(x, 4.0),
+            Point2::new(x + 1.0 + 0.25 * i as f64, 4.0),
+            Point2::new(x + 1.0, 40.0),
+            Point2::new(x, 40.0),
+        ]);
+    }
+    let grid = Grid::pixel_centers(48, 48);
+    for d in [0, 1, 3] {
+        for h in [0.25, 0.5, 1.0] {
+            check(rings.clone(), d, h, &grid, 0.5);
+        }
+    }
+}
+
+#[test]
+fn overlapping_rings_fall_back_to_the_raster() {
+    // two overlapping squares: winding 2 in the overlap, where the shortcut does not hold
+    let sq = |x: f64, y: f64| {
+        vec![
+            Point2::new(x, y),
+            Point2::new(x + 20.0, y),
+            Point2::new(x + 20.0, y + 20.0),
+            Point2::new(x, y + 20.0),
+        ]
+    };
+    let grid = Grid::pixel_centers(48, 48);
+    for level in [0.5, 1.5] {
+        check(vec![sq(4.0, 4.0), sq(14.0, 14.0)], 3, 1.0, &grid, level);
+    }
+}
