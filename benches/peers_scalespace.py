@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
 """Times the contour / polygon peers of neusoga-scalespace and neusoga-pipeline on the masks of
-`benches/benches/scalespace.rs` and `benches/benches/pipeline.rs` (blob and thin at 1024², seed 1).
+`benches/benches/scalespace.rs` (blob and thin at 1024², seed 1) and of
+`benches/benches/pipeline.rs` (a wavy blob with two holes and thin strokes at 1024², potrace CLI
+only: the pipeline goal is stated against the CLI).
 
 Not run in CI. Needs numpy; optional: opencv-python-headless (findContours, approxPolyDP) and the
 potrace C library and CLI (Debian: `apt-get install potrace libpotrace-dev`). Missing peers are
@@ -82,8 +84,31 @@ def potrace_bitmap(m):
     return bm, arr
 
 
+def pipeline_blob(n):
+    """`benches/benches/pipeline.rs` `blob`: a wavy disc with two holes."""
+    c = n / 2.0
+    r, col = np.mgrid[0:n, 0:n].astype(float)
+    x, y = col + 0.5 - c, r + 0.5 - c
+    a = np.arctan2(y, x)
+    rad = np.sqrt(x * x + y * y)
+    edge = 0.38 * n * (1.0 + 0.08 * np.sin(5.0 * a) + 0.03 * np.cos(13.0 * a))
+    h1 = np.sqrt((x - 0.12 * n) ** 2 + y * y) < 0.06 * n
+    h2 = np.sqrt((x + 0.15 * n) ** 2 + (y - 0.1 * n) ** 2) < 0.04 * n
+    return (rad < edge) & ~h1 & ~h2
+
+
+def pipeline_strokes(n):
+    """`benches/benches/pipeline.rs` `strokes`: a grid of 3-px lines and diagonals."""
+    r, c = np.mgrid[0:n, 0:n]
+    m = 0.1 * n
+    inside = (c > m) & (r > m) & (c < n - m) & (r < n - m)
+    lines = (r % 64 < 3) | (c % 64 < 3) | ((r + c) % 181 < 3) | ((r + 2 * n - c) % 233 < 3)
+    return inside & lines
+
+
 def main():
     masks = [("blob", blob(1024, 1024, 1)), ("thin", thin(1024, 1024, 1))]
+    pipeline_masks = [("pipeline blob", pipeline_blob(1024)), ("pipeline strokes", pipeline_strokes(1024))]
     reps = 41
     try:
         import cv2
@@ -123,12 +148,12 @@ def main():
         print("# potrace CLI not found: skipped")
     else:
         with tempfile.TemporaryDirectory() as d:
-            for name, m in masks:
-                pbm = os.path.join(d, f"{name}.pbm")
+            for name, m in masks + pipeline_masks:
+                pbm = os.path.join(d, f"{name.replace(' ', '_')}.pbm")
                 with open(pbm, "wb") as f:
                     f.write(b"P4\n1024 1024\n")
                     f.write(np.packbits(m, axis=1).tobytes())
-                out = os.path.join(d, f"{name}.svg")
+                out = os.path.join(d, f"{name.replace(' ', '_')}.svg")
                 t = median_ms(lambda: subprocess.run([exe, "-s", pbm, "-o", out], check=True), 21)
                 print(f"potrace CLI -s (SVG) {name} 1024²: {t:.3f} ms (process start included)")
 

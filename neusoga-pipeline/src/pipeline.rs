@@ -16,6 +16,9 @@
 //!   `CORNER_FACTOR`·E, bounded by the smallest structural core radius (so thin parts survive)
 //!   and at least [`PipelineOptions::min_radius`]. σ_c, σ_f, σ_w keep the paper's values scaled
 //!   by the observation's size / 512 (at least 1): τ alone decides where the fine curve is kept.
+//!   Rings down to a single pixel are kept, and tiny or one-pixel-wide rings (|area| ≤
+//!   `KEEP_TRACED_AREA`, mean width ≤ `KEEP_TRACED_WIDTH`) keep their traced contour, so that
+//!   the Betti check can preserve one-pixel holes, specks and slits.
 //! * [`Preset::Paper`]: the paper's σ_c = 6, σ_f = 1.5, σ_w = 3 scaled by size / 512, τ = 2,
 //!   ε_DP = 0.8 px; the kernel radius by the same rule with E = 1 px.
 //!
@@ -62,6 +65,12 @@ pub const MIN_RING_LENGTH: f64 = 2.0;
 /// Smallest ring |area| kept by stage G in the error-bounded mode, px² (a single pixel's ring
 /// has 0.5).
 pub const MIN_RING_AREA: f64 = 0.25;
+/// Rings enclosing at most this |area| keep their traced contour in the error-bounded mode, px²
+/// ([`GeometryOptions::keep_traced_area`]).
+pub const KEEP_TRACED_AREA: f64 = 4.0;
+/// Rings of mean width `2·|area|/perimeter` at most this keep their traced contour in the
+/// error-bounded mode, px ([`GeometryOptions::keep_traced_width`]).
+pub const KEEP_TRACED_WIDTH: f64 = 1.5;
 
 /// How far a 90° convex corner of a control polygon is cut by the boundary `G = 1/2`, in units
 /// of the knot spacing h, for degree `d` (DESIGN §4: 0.33 h for d = 1 to 0.46 h for d = 3).
@@ -450,6 +459,10 @@ impl Pipeline {
                 // check then lowers R until such small holes and specks survive.
                 g.min_ring_length = MIN_RING_LENGTH;
                 g.min_ring_area = MIN_RING_AREA;
+                // ... and keep one-pixel holes, specks and slits as traced, so that their pixel
+                // centres stay inside their rings (smoothing and DP would pinch them)
+                g.keep_traced_area = KEEP_TRACED_AREA;
+                g.keep_traced_width = KEEP_TRACED_WIDTH;
                 (o.max_error, s)
             }
         };

@@ -176,16 +176,17 @@ fn every_modelnet_file_in_four_views() {
     let mut hs: Vec<f64> = outcomes.iter().map(|o| o.hausdorff).collect();
     hs.sort_by(f64::total_cmp);
     eprintln!("median Hausdorff {:.3}, max {:.3}", hs[n / 2], hs[n - 1]);
-    // Measured at 256² (52 views): IoU median 0.986, min 0.799 (plant, xz: a few thin leaves);
-    // Hausdorff median 1.64, max 10.0 (plant, yz); Betti kept in 45/52 views (the lost ones
-    // are sub-pixel holes between mesh parts).
+    // Measured at 256² (52 views): IoU median 0.986, min 0.938; Hausdorff median 1.70, max 10.0
+    // (plant, yz); Betti kept in 50/52 views (airplane_0001.off xz: two components 1 px apart
+    // merge; (1,1,1): a 1-px notch mouth closes into an extra hole). At 512² all 52 keep them
+    // (`neusoga batch`, docs/performance.md).
     for o in &outcomes {
         assert!(o.iou > 0.75, "{}: iou {}", o.name, o.iou);
         assert!(o.hausdorff < 15.0, "{}: hausdorff {}", o.name, o.hausdorff);
     }
     assert!(ious[n / 2] > 0.975, "median IoU {}", ious[n / 2]);
     assert!(hs[n / 2] < 2.5, "median Hausdorff {}", hs[n / 2]);
-    assert!(kept * 100 >= n * 80, "Betti kept in only {kept}/{n} views");
+    assert!(kept * 100 >= n * 94, "Betti kept in only {kept}/{n} views");
 }
 
 #[test]

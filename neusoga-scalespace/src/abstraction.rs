@@ -32,6 +32,41 @@ pub struct GeometryOptions {
     /// Add vertices where simplified rings would self-intersect, touch or cross each other, or
     /// collapse (default `true`). With `false` the output is plain per-ring DP.
     pub prevent_crossings: bool,
+    /// Rings enclosing at most this |area| (px², of the traced ring) keep their traced contour
+    /// as the control polygon, neither smoothed nor simplified. Default 0 (off: the paper's
+    /// method). Smoothing shrinks tiny rings to a point and DP turns a one-pixel ring into a
+    /// triangle through the pixel's centre, which the area spline then fills; the traced ring
+    /// keeps every enclosed pixel centre ≥ 0.35 px inside. The pipeline's error-bounded mode
+    /// uses 4.0 (a single pixel encloses 0.5, a 2×2 block 3.5).
+    #[serde(default = "default_keep_traced_area")]
+    pub keep_traced_area: f64,
+    /// Rings whose mean width `2·|area| / perimeter` (px, of the traced ring) is at most this
+    /// keep their traced contour too. Default 0 (off). One-pixel-wide slits and strokes, also
+    /// diagonal staircases, have a mean width of 1–1.4: smoothing and DP pinch them at pixel
+    /// centres, which splits or breaks them in the area spline. The pipeline's error-bounded
+    /// mode uses 1.5.
+    #[serde(default = "default_keep_traced_width")]
+    pub keep_traced_width: f64,
+}
+
+fn default_keep_traced_area() -> f64 {
+    0.0
+}
+
+fn default_keep_traced_width() -> f64 {
+    0.0
+}
+
+impl GeometryOptions {
+    /// Whether a traced ring of signed area `area` and perimeter `length` keeps its traced
+    /// contour ([`GeometryOptions::keep_traced_area`], [`GeometryOptions::keep_traced_width`]).
+    pub fn keeps_traced(&self, area: f64, length: f64) -> bool {
+        let a = area.abs();
+        (self.keep_traced_area > 0.0 && a <= self.keep_traced_area)
+            || (self.keep_traced_width > 0.0
+                && length > 0.0
+                && 2.0 * a / length <= self.keep_traced_width)
+    }
 }
 
 impl Default for GeometryOptions {
@@ -44,6 +79,8 @@ impl Default for GeometryOptions {
             min_ring_length: 6.0,
             min_ring_area: 2.0,
             prevent_crossings: true,
+            keep_traced_area: default_keep_traced_area(),
+            keep_traced_width: default_keep_traced_width(),
         }
     }
 }
@@ -55,7 +92,9 @@ impl GeometryOptions {
         self.fusion.validate()?;
         check_nonneg("dp_tolerance", self.dp_tolerance)?;
         check_nonneg("min_ring_length", self.min_ring_length)?;
-        check_nonneg("min_ring_area", self.min_ring_area)
+        check_nonneg("min_ring_area", self.min_ring_area)?;
+        check_nonneg("keep_traced_area", self.keep_traced_area)?;
+        check_nonneg("keep_traced_width", self.keep_traced_width)
     }
 }
 
@@ -254,13 +293,15 @@ pub fn abstract_mask(
         let samples = resample_closed(&c.points, opts.resample_spacing)?;
         let f = fuse(&samples, &opts.fusion)?;
         let sign = if c.signed_area > 0.0 { 1 } else { -1 };
+        let exact = opts.keeps_traced(c.signed_area, c.length());
         curves.push(Curve {
             candidates: vec![f.hybrid.clone(), f.fine.clone(), c.points.clone()],
             reference: vec![1, 1, 2],
             closed: true,
             sign,
             min_area: (0.25 * c.signed_area.abs()).min(opts.min_ring_area.max(1e-9)),
-            level: 0,
+            level: if exact { 2 } else { 0 },
+            exact,
             keep: Vec::new(),
         });
         fusions.push(f);

@@ -371,7 +371,8 @@ pub fn abstract_partition(
                 closed: true,
                 sign: if area > 0.0 { 1 } else { -1 },
                 min_area: (0.25 * area.abs()).min(opts.min_ring_area.max(1e-9)),
-                level: 0,
+                level: if opts.keeps_traced(area, len) { 2 } else { 0 },
+                exact: opts.keeps_traced(area, len),
                 keep: Vec::new(),
             });
         } else {
@@ -399,6 +400,7 @@ pub fn abstract_partition(
                 },
                 min_area: (0.25 * area.abs()).min(opts.min_ring_area.max(1e-9)),
                 level: 0,
+                exact: false,
                 keep: Vec::new(),
             });
         }

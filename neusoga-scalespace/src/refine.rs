@@ -31,6 +31,10 @@ pub(crate) struct Curve {
     pub sign: i8,
     pub min_area: f64,
     pub level: usize,
+    /// Keep every point of the base (tiny rings, [`GeometryOptions::keep_traced_area`]).
+    ///
+    /// [`GeometryOptions::keep_traced_area`]: crate::GeometryOptions::keep_traced_area
+    pub exact: bool,
     pub keep: Vec<bool>,
 }
 
@@ -50,7 +54,9 @@ impl Curve {
     }
     /// Douglas–Peucker on the current base.
     fn simplify(&mut self, tolerance: f64) {
-        self.keep = if self.closed {
+        self.keep = if self.exact {
+            vec![true; self.base().len()]
+        } else if self.closed {
             simplify_closed_mask(self.base(), tolerance)
         } else {
             simplify_open_mask(self.base(), tolerance)
