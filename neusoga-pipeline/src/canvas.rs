@@ -284,6 +284,24 @@ impl Canvas {
         cv
     }
 
+    /// An RGB image resampled (nearest pixel centre) to `width × height`.
+    pub fn from_image(img: &image::RgbImage, width: usize, height: usize) -> Self {
+        let (cols, rows) = (img.width() as usize, img.height() as usize);
+        let mut cv = Canvas::new(width, height, colors::BLACK);
+        if rows == 0 || cols == 0 {
+            return cv;
+        }
+        for r in 0..height {
+            let sr = ((r as f64 + 0.5) * rows as f64 / height as f64) as usize;
+            for c in 0..width {
+                let sc = ((c as f64 + 0.5) * cols as f64 / width as f64) as usize;
+                let px = img.get_pixel(sc.min(cols - 1) as u32, sr.min(rows - 1) as u32);
+                cv.data[r * width + c] = px.0;
+            }
+        }
+        cv
+    }
+
     /// Convert to an `image` RGB buffer.
     pub fn to_image(&self) -> image::RgbImage {
         let mut img = image::RgbImage::new(self.width as u32, self.height as u32);

@@ -340,6 +340,8 @@ pub struct Metrics {
 pub struct Abstraction {
     /// The observation mask.
     pub mask: Array2<bool>,
+    /// The observation's RGB image, when it has one (panel 1 of `stages.png`, SAM's input).
+    pub image: Option<image::RgbImage>,
     /// EDT of the mask (px).
     pub edt: Array2<f32>,
     /// Stage T.
@@ -743,6 +745,7 @@ impl Pipeline {
             + timings.metrics;
         Ok(Abstraction {
             mask: mask.clone(),
+            image: obs.image.clone(),
             edt,
             topology,
             segmenter: self.segmenter.name().to_string(),

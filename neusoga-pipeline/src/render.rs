@@ -12,7 +12,8 @@ use crate::pipeline::{Abstraction, PartsGeometry};
 
 /// Largest panel side in px.
 pub const MAX_PANEL: usize = 512;
-const GAP: usize = 4;
+/// Gap between the panels and around them, px.
+pub const GAP: usize = 4;
 
 fn panel_size(rows: usize, cols: usize) -> (usize, usize, f64) {
     let side = rows.max(cols).max(1);
@@ -52,8 +53,11 @@ pub fn stages(a: &Abstraction) -> Canvas {
     let lw = 1.5;
     let mut panels = Vec::with_capacity(8);
 
-    // 1. Observation (the RGB image would need the observation; show the mask).
-    let mut p = mask_panel(a, w, h, colors::WHITE, colors::BLACK);
+    // 1. Observation: the RGB image when there is one, else the mask.
+    let mut p = match &a.image {
+        Some(img) => Canvas::from_image(img, w, h),
+        None => mask_panel(a, w, h, colors::WHITE, colors::BLACK),
+    };
     label(&mut p, "1 observation");
     panels.push(p);
 

@@ -254,3 +254,31 @@ fn partition_fields_sum_to_the_union_field() {
         "only {checked} observations were split into parts"
     );
 }
+
+/// Panel 1 of `stages.png` shows the observation's RGB image when it has one, the mask otherwise.
+#[test]
+fn first_panel_shows_the_rgb_image() {
+    let mut obs = demo::demo_observations(128).unwrap().remove(0);
+    let (rows, cols) = obs.mask.dim();
+    let img = image::RgbImage::from_fn(cols as u32, rows as u32, |x, y| {
+        image::Rgb([(x * 2) as u8, (y * 2) as u8, 77])
+    });
+    obs.image = Some(img.clone());
+    let a = Pipeline::new(PipelineOptions::default()).run(&obs).unwrap();
+    let cv = neusoga_pipeline::render::stages(&a);
+    // a pixel below the panel label, inside panel 1 (top-left, drawn at scale 1 for 128²,
+    // `GAP` px from the canvas edge)
+    let (x, y) = (100usize, 60usize);
+    let g = neusoga_pipeline::render::GAP;
+    assert_eq!(
+        cv.get(x + g, y + g),
+        Some(img.get_pixel(x as u32, y as u32).0)
+    );
+    // without the image the same pixel shows the mask (white or black)
+    obs.image = None;
+    let b = Pipeline::new(PipelineOptions::default()).run(&obs).unwrap();
+    let px = neusoga_pipeline::render::stages(&b)
+        .get(x + g, y + g)
+        .unwrap();
+    assert!(px == [255, 255, 255] || px == [0, 0, 0], "{px:?}");
+}
