@@ -286,15 +286,14 @@ pub fn abstract_mask(
         },
     );
     let (kept, dropped) = drop_rings(&contours, opts);
-    let mut fusions = Vec::with_capacity(kept.len());
-    let mut curves = Vec::with_capacity(kept.len());
-    for &ci in &kept {
+    // resample and fuse every kept ring (independent: concurrently with `parallel`)
+    let build = |&ci: &usize| -> Result<(Curve, Fusion), GeomError> {
         let c = &contours[ci];
         let samples = resample_closed(&c.points, opts.resample_spacing)?;
         let f = fuse(&samples, &opts.fusion)?;
         let sign = if c.signed_area > 0.0 { 1 } else { -1 };
         let exact = opts.keeps_traced(c.signed_area, c.length());
-        curves.push(Curve {
+        let curve = Curve {
             candidates: vec![f.hybrid.clone(), f.fine.clone(), c.points.clone()],
             reference: vec![1, 1, 2],
             closed: true,
@@ -303,7 +302,21 @@ pub fn abstract_mask(
             level: if exact { 2 } else { 0 },
             exact,
             keep: Vec::new(),
-        });
+        };
+        Ok((curve, f))
+    };
+    #[cfg(feature = "parallel")]
+    let built: Vec<Result<(Curve, Fusion), GeomError>> = {
+        use rayon::prelude::*;
+        kept.par_iter().map(build).collect()
+    };
+    #[cfg(not(feature = "parallel"))]
+    let built: Vec<Result<(Curve, Fusion), GeomError>> = kept.iter().map(build).collect();
+    let mut fusions = Vec::with_capacity(kept.len());
+    let mut curves = Vec::with_capacity(kept.len());
+    for b in built {
+        let (curve, f) = b?;
+        curves.push(curve);
         fusions.push(f);
     }
     settle(&mut curves, opts.dp_tolerance, opts.prevent_crossings);

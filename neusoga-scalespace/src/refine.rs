@@ -206,6 +206,12 @@ pub(crate) fn settle(curves: &mut [Curve], tolerance: f64, prevent_crossings: bo
             }
         }
     }
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        curves.par_iter_mut().for_each(|c| c.simplify(tolerance));
+    }
+    #[cfg(not(feature = "parallel"))]
     for c in curves.iter_mut() {
         c.simplify(tolerance);
     }

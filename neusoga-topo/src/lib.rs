@@ -403,8 +403,17 @@ pub fn extract_with(
     options.validate()?;
     check_shapes(mask, edt)?;
     let lab = label(mask, options.connectivity);
-    let cores = cores_with(mask, edt, &lab, options);
-    let voids = voids::voids(mask, &lab);
+    // cores and voids depend only on the labelling: concurrently with `parallel`
+    #[cfg(feature = "parallel")]
+    let (cores, voids) = rayon::join(
+        || cores_with(mask, edt, &lab, options),
+        || voids::voids(mask, &lab),
+    );
+    #[cfg(not(feature = "parallel"))]
+    let (cores, voids) = (
+        cores_with(mask, edt, &lab, options),
+        voids::voids(mask, &lab),
+    );
     let medial_axis = if options.medial_axis {
         Some(medial_axis(mask, edt, &options.medial)?)
     } else {

@@ -71,7 +71,8 @@ pub(crate) fn central(set: &[[usize; 2]]) -> Option<[usize; 2]> {
 
 /// One void per hole, in hole order. The EDT of the complement is computed on each hole's
 /// bounding box grown by one pixel (the nearest foreground pixel of a hole pixel always lies in
-/// it), or once on the whole image when the boxes together are larger than the image.
+/// it), or once on the whole image (of the hole pixels) when the boxes together are larger than
+/// the image.
 pub(crate) fn voids(mask: ArrayView2<bool>, lab: &Labelling) -> Vec<Void> {
     if lab.holes.is_empty() {
         return Vec::new();
@@ -92,8 +93,12 @@ pub(crate) fn voids(mask: ArrayView2<bool>, lab: &Labelling) -> Vec<Void> {
         })
         .sum();
     let whole: Option<Array2<f32>> = if total > rows * cols {
-        let inv = mask.mapv(|v| !v);
-        Some(neusoga_edt::distance_transform(inv.view()))
+        // Only the hole pixels as the transform's foreground: the exterior background counts as
+        // a zero, which changes no hole pixel's distance (the lattice points of a disc around a
+        // hole pixel that contains no foreground pixel are 4-connected background, so they lie
+        // in that hole), and it keeps the transform's runs short.
+        let holes = lab.hole_labels.mapv(|h| h != 0);
+        Some(neusoga_edt::distance_transform(holes.view()))
     } else {
         None
     };
