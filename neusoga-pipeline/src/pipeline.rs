@@ -18,7 +18,9 @@
 //!   by the observation's size / 512 (at least 1): τ alone decides where the fine curve is kept.
 //!   Rings down to a single pixel are kept, and tiny or one-pixel-wide rings (|area| ≤
 //!   `KEEP_TRACED_AREA`, mean width ≤ `KEEP_TRACED_WIDTH`) keep their traced contour, so that
-//!   the Betti check can preserve one-pixel holes, specks and slits.
+//!   the Betti check can preserve one-pixel holes, specks and slits; a control polygon keeps
+//!   at least `MIN_AREA_RATIO` of its traced ring's area (small rings that smoothing shrinks
+//!   fall back to less smoothed curves).
 //! * [`Preset::Paper`]: the paper's σ_c = 6, σ_f = 1.5, σ_w = 3 scaled by size / 512, τ = 2,
 //!   ε_DP = 0.8 px; the kernel radius by the same rule with E = 1 px.
 //!
@@ -71,6 +73,9 @@ pub const KEEP_TRACED_AREA: f64 = 4.0;
 /// Rings of mean width `2·|area|/perimeter` at most this keep their traced contour in the
 /// error-bounded mode, px ([`GeometryOptions::keep_traced_width`]).
 pub const KEEP_TRACED_WIDTH: f64 = 1.5;
+/// Control polygons keep at least this fraction of their traced ring's area in the
+/// error-bounded mode ([`GeometryOptions::min_area_ratio`]).
+pub const MIN_AREA_RATIO: f64 = 0.75;
 
 /// How far a 90° convex corner of a control polygon is cut by the boundary `G = 1/2`, in units
 /// of the knot spacing h, for degree `d` (DESIGN §4: 0.33 h for d = 1 to 0.46 h for d = 3).
@@ -465,6 +470,7 @@ impl Pipeline {
                 // centres stay inside their rings (smoothing and DP would pinch them)
                 g.keep_traced_area = KEEP_TRACED_AREA;
                 g.keep_traced_width = KEEP_TRACED_WIDTH;
+                g.min_area_ratio = MIN_AREA_RATIO;
                 (o.max_error, s)
             }
         };

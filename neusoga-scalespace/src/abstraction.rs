@@ -47,6 +47,13 @@ pub struct GeometryOptions {
     /// mode uses 1.5.
     #[serde(default = "default_keep_traced_width")]
     pub keep_traced_width: f64,
+    /// A control polygon must keep at least this fraction of its traced ring's |area|, else the
+    /// ring falls back (hybrid → fine → traced curve) and gains vertices until it does. Default 0
+    /// (off: only collapse below `min(|area|/4, min_ring_area)` is prevented). Smoothing shrinks
+    /// rings a few σ across to a fraction of their area, and the area spline then fills such
+    /// holes; the pipeline's error-bounded mode uses 0.75.
+    #[serde(default)]
+    pub min_area_ratio: f64,
 }
 
 fn default_keep_traced_area() -> f64 {
@@ -58,6 +65,15 @@ fn default_keep_traced_width() -> f64 {
 }
 
 impl GeometryOptions {
+    /// The smallest |area| a control polygon of a traced ring of signed area `area` may have:
+    /// `max(min(|area|/4, min_ring_area), min_area_ratio·|area|)`.
+    pub fn min_control_area(&self, area: f64) -> f64 {
+        let a = area.abs();
+        (0.25 * a)
+            .min(self.min_ring_area.max(1e-9))
+            .max(self.min_area_ratio * a)
+    }
+
     /// Whether a traced ring of signed area `area` and perimeter `length` keeps its traced
     /// contour ([`GeometryOptions::keep_traced_area`], [`GeometryOptions::keep_traced_width`]).
     pub fn keeps_traced(&self, area: f64, length: f64) -> bool {
@@ -81,6 +97,7 @@ impl Default for GeometryOptions {
             prevent_crossings: true,
             keep_traced_area: default_keep_traced_area(),
             keep_traced_width: default_keep_traced_width(),
+            min_area_ratio: 0.0,
         }
     }
 }
@@ -94,7 +111,15 @@ impl GeometryOptions {
         check_nonneg("min_ring_length", self.min_ring_length)?;
         check_nonneg("min_ring_area", self.min_ring_area)?;
         check_nonneg("keep_traced_area", self.keep_traced_area)?;
-        check_nonneg("keep_traced_width", self.keep_traced_width)
+        check_nonneg("keep_traced_width", self.keep_traced_width)?;
+        if !(self.min_area_ratio >= 0.0 && self.min_area_ratio < 1.0) {
+            return Err(GeomError::InvalidOption {
+                name: "min_area_ratio",
+                value: self.min_area_ratio,
+                expected: "a value in [0, 1)",
+            });
+        }
+        Ok(())
     }
 }
 
@@ -298,7 +323,7 @@ pub fn abstract_mask(
             reference: vec![1, 1, 2],
             closed: true,
             sign,
-            min_area: (0.25 * c.signed_area.abs()).min(opts.min_ring_area.max(1e-9)),
+            min_area: opts.min_control_area(c.signed_area),
             level: if exact { 2 } else { 0 },
             exact,
             keep: Vec::new(),

@@ -370,7 +370,7 @@ pub fn abstract_partition(
                 reference: vec![1, 1, 2],
                 closed: true,
                 sign: if area > 0.0 { 1 } else { -1 },
-                min_area: (0.25 * area.abs()).min(opts.min_ring_area.max(1e-9)),
+                min_area: opts.min_control_area(area),
                 level: if opts.keeps_traced(area, len) { 2 } else { 0 },
                 exact: opts.keeps_traced(area, len),
                 keep: Vec::new(),
@@ -398,7 +398,7 @@ pub fn abstract_partition(
                 } else {
                     -1
                 },
-                min_area: (0.25 * area.abs()).min(opts.min_ring_area.max(1e-9)),
+                min_area: opts.min_control_area(area),
                 level: 0,
                 exact: false,
                 keep: Vec::new(),

@@ -231,3 +231,50 @@ fn tiny_rings_are_dropped_and_reported() {
     };
     assert!(abstract_mask(m.view(), &bad).is_err());
 }
+
+/// With `min_area_ratio` a ring that smoothing shrinks keeps the given fraction of its traced
+/// area (falling back to less smoothed curves); without it only a collapse is prevented.
+#[test]
+fn min_area_ratio_keeps_small_rings_from_shrinking() {
+    // a 40×40 block with a small triangular hole (about 10 px) and heavy smoothing
+    let m = Array2::from_shape_fn((60, 60), |(r, c)| {
+        let inside = (10..50).contains(&r) && (10..50).contains(&c);
+        let hole = (28..33).contains(&r) && c >= 28 && c < 28 + (r - 27).min(4);
+        inside && !hole
+    });
+    let heavy = GeometryOptions {
+        fusion: neusoga_scalespace::FusionOptions {
+            sigma_coarse: 12.0,
+            sigma_fine: 3.0,
+            tau: 0.5,
+            sigma_weight: 6.0,
+        },
+        dp_tolerance: 0.5,
+        min_ring_area: 0.25,
+        min_ring_length: 2.0,
+        ..Default::default()
+    };
+    let ratio = |opts: &GeometryOptions| {
+        let g = abstract_mask(m.view(), opts).unwrap();
+        let hole = g
+            .reports
+            .iter()
+            .find(|r| r.is_hole)
+            .expect("the hole is kept");
+        hole.area / hole.contour_area
+    };
+    let loose = ratio(&heavy);
+    let strict = ratio(&GeometryOptions {
+        min_area_ratio: 0.75,
+        ..heavy
+    });
+    eprintln!("hole area kept: {loose:.3} without, {strict:.3} with min_area_ratio 0.75");
+    assert!(strict >= 0.75, "{strict}");
+    assert!(loose < 0.75, "the case must exercise the option: {loose}");
+    assert!(GeometryOptions {
+        min_area_ratio: 1.0,
+        ..Default::default()
+    }
+    .validate()
+    .is_err());
+}
