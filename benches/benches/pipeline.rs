@@ -89,6 +89,16 @@ fn bench(c: &mut Criterion) {
     let cases = [
         ("blob", observation(blob(1024), "blob")),
         ("strokes", observation(strokes(1024), "strokes")),
+        // the masks shared by every bench (`neusoga_benches::masks`, seed 1): 40 % blobs with
+        // 115 rings, and 3-px random strokes (43 rings)
+        (
+            "shared_blob",
+            observation(neusoga_benches::masks::blob(1024, 1024, 1), "shared_blob"),
+        ),
+        (
+            "shared_thin",
+            observation(neusoga_benches::masks::thin(1024, 1024, 1), "shared_thin"),
+        ),
     ];
     for (name, obs) in &cases {
         breakdown(name, obs);
