@@ -27,9 +27,9 @@
 //! After synthesis the Betti numbers of `{G ≥ 1/2}` (computed with
 //! [`neusoga_areaspline::AreaSpline::sample_mask`], which evaluates G only near the control
 //! polygons) are compared with the observation's. If they differ, the candidates
-//! R₀·[`PipelineOptions::radius_step`]^k down to [`PipelineOptions::min_radius`] are searched by
-//! bisection over k for the first (largest) radius that keeps them: the floor is tried second,
-//! and if even the floor loses features it is kept and the losses are reported. The report says
+//! R₀·[`PipelineOptions::radius_step`]^k down to [`PipelineOptions::min_radius`] are searched
+//! for the first (largest) radius that keeps them: R₁ next, then the floor, then bisection over
+//! k between them; if even the floor loses features it is kept and the losses are reported. The report says
 //! which radii were tried, which was chosen and why.
 //!
 //! # Composition of parts
@@ -609,8 +609,8 @@ impl Pipeline {
         // stage G dropped (reported in `lost`); reducing R cannot bring those back.
         let target = achievable_betti(betti_obs, &geometry);
         // Candidate radii R₀·step^k down to the floor; the Betti check picks the first (largest)
-        // that keeps the topology by bisection over k: R₀ first, then the floor, then halving
-        // the index interval (2 + ⌈log₂ K⌉ syntheses instead of K + 1).
+        // that keeps the topology: R₀, then R₁, then the floor, then bisection over k between
+        // them (at most 3 + ⌈log₂ K⌉ syntheses instead of K + 1; usually 1 or 2).
         let floor = self.options.min_radius;
         let mut radii = vec![initial];
         if self.options.betti_check {
@@ -643,23 +643,30 @@ impl Pipeline {
         let (model, model_mask, kernel) = if first.3 || last_k == 0 {
             (first.0, first.1, first.2)
         } else {
-            let at_floor = synthesise(last_k)?;
-            if !at_floor.3 {
-                // no radius keeps the topology: the floor loses the least (reported in `lost`)
-                (at_floor.0, at_floor.1, at_floor.2)
+            // one step down first (the usual case: a slightly smaller kernel suffices), then the
+            // floor, then bisection between the two
+            let second = synthesise(1)?;
+            if second.3 || last_k == 1 {
+                (second.0, second.1, second.2)
             } else {
-                let (mut lo, mut hi, mut best) = (0usize, last_k, at_floor);
-                while hi - lo > 1 {
-                    let mid = (lo + hi) / 2;
-                    let r = synthesise(mid)?;
-                    if r.3 {
-                        hi = mid;
-                        best = r;
-                    } else {
-                        lo = mid;
+                let at_floor = synthesise(last_k)?;
+                if !at_floor.3 {
+                    // no radius keeps the topology: the floor loses the least (reported in `lost`)
+                    (at_floor.0, at_floor.1, at_floor.2)
+                } else {
+                    let (mut lo, mut hi, mut best) = (1usize, last_k, at_floor);
+                    while hi - lo > 1 {
+                        let mid = (lo + hi) / 2;
+                        let r = synthesise(mid)?;
+                        if r.3 {
+                            hi = mid;
+                            best = r;
+                        } else {
+                            lo = mid;
+                        }
                     }
+                    (best.0, best.1, best.2)
                 }
-                (best.0, best.1, best.2)
             }
         };
         timings.symbol = ms(t);
@@ -684,7 +691,7 @@ impl Pipeline {
                 };
                 if tried.len() > 1 {
                     s.push_str(&format!(
-                        "; the Betti check tried {} radii (bisection over R·{}^k down to {}) and chose R = {:.3}",
+                        "; the Betti check tried {} radii (R·{}^k down to {}: next step, floor, bisection) and chose R = {:.3}",
                         tried.len(),
                         self.options.radius_step,
                         self.options.min_radius,
