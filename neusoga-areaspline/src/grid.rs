@@ -87,9 +87,9 @@ impl Grid {
         self.y0 + row as f64 * self.dy
     }
 
-    /// Checks that the grid is non-empty with finite origin and positive finite spacings.
-    pub fn validate(&self) -> Result<(), SplineError> {
-        let err = |reason| SplineError::Grid {
+    /// The error for this grid, with `reason`.
+    pub(crate) fn error(&self, reason: &'static str) -> SplineError {
+        SplineError::Grid {
             reason,
             x0: self.x0,
             y0: self.y0,
@@ -97,7 +97,12 @@ impl Grid {
             dy: self.dy,
             cols: self.cols,
             rows: self.rows,
-        };
+        }
+    }
+
+    /// Checks that the grid is non-empty with finite origin and positive finite spacings.
+    pub fn validate(&self) -> Result<(), SplineError> {
+        let err = |reason| self.error(reason);
         if self.cols == 0 || self.rows == 0 {
             return Err(err("the grid has no samples"));
         }

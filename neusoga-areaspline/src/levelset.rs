@@ -54,15 +54,7 @@ pub fn level_set_with<F: Field + ?Sized>(
 ) -> Result<Vec<Vec<Point2<f64>>>, SplineError> {
     grid.validate()?;
     if raster.dim() != (grid.rows, grid.cols) {
-        return Err(SplineError::Grid {
-            reason: "the raster's shape does not match the grid",
-            x0: grid.x0,
-            y0: grid.y0,
-            dx: grid.dx,
-            dy: grid.dy,
-            cols: grid.cols,
-            rows: grid.rows,
-        });
+        return Err(grid.error("the raster's shape does not match the grid"));
     }
     let (rows, cols) = (grid.rows as i64, grid.cols as i64);
     let np = cols + 2; // padded node columns

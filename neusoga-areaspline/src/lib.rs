@@ -55,6 +55,13 @@
 //! `O(Σ_e (|Δx| + 2R)(|Δy| + 2R) + pixels)`. It agrees with point evaluation up to
 //! summation order (`≤ 10⁻¹²` absolute; every per-edge term is bit-identical).
 //!
+//! [`AreaSpline::sample_mask`] gives the super-level set `{G ≥ level}` without the `f64` raster:
+//! `G` is evaluated (exactly as above) only at samples within the kernel's decided half-width
+//! δ* of an edge (≈ 0.3 R for the cubic kernel at level 1/2); every other sample is decided by
+//! the winding number of the rings, because the kernel's mass in the edge-free square around it
+//! already exceeds `max(level, 1 − level)`. Exact for rings whose winding number is 0 or 1
+//! (otherwise it thresholds [`AreaSpline::sample`]).
+//!
 //! ## Example
 //! ```
 //! use nalgebra::Point2;

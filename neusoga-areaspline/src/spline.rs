@@ -749,7 +749,7 @@ impl AreaSpline {
             // a winding number other than 0 or 1: no shortcut
             return Ok(self.sample(grid)?.mapv(|g| g >= level));
         }
-        Array2::from_shape_vec((rows, cols), out).map_err(|_| too_large(grid))
+        Array2::from_shape_vec((rows, cols), out).map_err(|_| grid.error("the grid is too large"))
     }
 
     /// Rows `r0 .. r0 + nr` of [`AreaSpline::sample_mask`]; `false` if a decided sample has a
@@ -906,7 +906,8 @@ impl AreaSpline {
             total.direct_evaluations += s.direct_evaluations;
             total.row_carries += s.row_carries;
         }
-        let arr = Array2::from_shape_vec((rows, cols), buf).map_err(|_| too_large(grid))?;
+        let arr = Array2::from_shape_vec((rows, cols), buf)
+            .map_err(|_| grid.error("the grid is too large"))?;
         Ok((arr, total))
     }
 
@@ -958,19 +959,6 @@ impl AreaSpline {
             let e = &self.edges[i as usize];
             f(e, p.x - e.a[0], p.y - e.a[1]);
         }
-    }
-}
-
-/// The error for a grid whose sample count overflows an array.
-fn too_large(grid: &Grid) -> SplineError {
-    SplineError::Grid {
-        reason: "the grid is too large",
-        x0: grid.x0,
-        y0: grid.y0,
-        dx: grid.dx,
-        dy: grid.dy,
-        cols: grid.cols,
-        rows: grid.rows,
     }
 }
 

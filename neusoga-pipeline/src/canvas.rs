@@ -270,6 +270,18 @@ impl Canvas {
         map: impl Fn(T) -> Rgb,
     ) -> Self {
         let (rows, cols) = raster.dim();
+        Canvas::resampled(width, height, rows, cols, |r, c| map(raster[[r, c]]))
+    }
+
+    /// A `width × height` canvas sampling a `rows × cols` source at the nearest pixel centre:
+    /// `pick(row, col)` gives the source colour (black for an empty source).
+    fn resampled(
+        width: usize,
+        height: usize,
+        rows: usize,
+        cols: usize,
+        pick: impl Fn(usize, usize) -> Rgb,
+    ) -> Self {
         let mut cv = Canvas::new(width, height, colors::BLACK);
         if rows == 0 || cols == 0 {
             return cv;
@@ -278,7 +290,7 @@ impl Canvas {
             let sr = ((r as f64 + 0.5) * rows as f64 / height as f64) as usize;
             for c in 0..width {
                 let sc = ((c as f64 + 0.5) * cols as f64 / width as f64) as usize;
-                cv.data[r * width + c] = map(raster[[sr.min(rows - 1), sc.min(cols - 1)]]);
+                cv.data[r * width + c] = pick(sr.min(rows - 1), sc.min(cols - 1));
             }
         }
         cv
@@ -287,19 +299,9 @@ impl Canvas {
     /// An RGB image resampled (nearest pixel centre) to `width × height`.
     pub fn from_image(img: &image::RgbImage, width: usize, height: usize) -> Self {
         let (cols, rows) = (img.width() as usize, img.height() as usize);
-        let mut cv = Canvas::new(width, height, colors::BLACK);
-        if rows == 0 || cols == 0 {
-            return cv;
-        }
-        for r in 0..height {
-            let sr = ((r as f64 + 0.5) * rows as f64 / height as f64) as usize;
-            for c in 0..width {
-                let sc = ((c as f64 + 0.5) * cols as f64 / width as f64) as usize;
-                let px = img.get_pixel(sc.min(cols - 1) as u32, sr.min(rows - 1) as u32);
-                cv.data[r * width + c] = px.0;
-            }
-        }
-        cv
+        Canvas::resampled(width, height, rows, cols, |r, c| {
+            img.get_pixel(c as u32, r as u32).0
+        })
     }
 
     /// Convert to an `image` RGB buffer.

@@ -34,6 +34,10 @@
 //! Every fallible function returns [`GeomError`]. Empty masks give no rings; rings below
 //! [`GeometryOptions::min_ring_length`] / [`GeometryOptions::min_ring_area`] are dropped and
 //! listed in [`MaskGeometry::dropped`]. Nothing panics on user data.
+//!
+//! ## Features
+//! `parallel` (default): [`abstract_mask`] resamples, fuses and simplifies the rings on rayon's
+//! thread pool; the output is identical to the serial build.
 
 mod abstraction;
 mod error;

@@ -21,6 +21,11 @@
 //! - Output order is deterministic: components and holes in raster order of their first pixel;
 //!   cores by component, then radius (largest first), then raster order; voids in hole order.
 //!
+//! # Features
+//!
+//! `parallel` (default): cores and voids are computed concurrently with rayon and the EDTs use
+//! `neusoga-edt`'s parallel passes; the output is identical to the serial build.
+//!
 //! # Example
 //!
 //! ```
