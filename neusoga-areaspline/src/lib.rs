@@ -56,11 +56,11 @@
 //! summation order (`≤ 10⁻¹²` absolute; every per-edge term is bit-identical).
 //!
 //! [`AreaSpline::sample_mask`] gives the super-level set `{G ≥ level}` without the `f64` raster:
-//! `G` is evaluated (exactly as above) only at samples within the kernel's decided half-width
-//! δ* of an edge (≈ 0.3 R for the cubic kernel at level 1/2); every other sample is decided by
-//! the winding number of the rings, because the kernel's mass in the edge-free square around it
-//! already exceeds `max(level, 1 − level)`. Exact for rings whose winding number is 0 or 1
-//! (otherwise it thresholds [`AreaSpline::sample`]).
+//! `G` is evaluated (exactly as above) only at samples where every one of three boxes around
+//! the sample (a square, a tall and a wide rectangle, sized so that the kernel's mass inside
+//! exceeds `max(level, 1 − level)`) meets an edge; every other sample is decided by the winding
+//! number of the rings. Exact for rings whose winding number is 0 or 1 (otherwise it
+//! thresholds [`AreaSpline::sample`]).
 //!
 //! ## Example
 //! ```

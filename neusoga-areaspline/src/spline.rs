@@ -682,13 +682,16 @@ impl AreaSpline {
     }
 
     /// The super-level set `{G ≥ level}` on `grid`, as a mask indexed `[row, col]`: equal to
-    /// `self.sample(grid)?.mapv(|g| g >= level)`, but `G` is evaluated only at the samples whose
-    /// L∞ distance to an edge is below δ*, the half-width at which the kernel's mass in the
-    /// square `[−δ*, δ*]²` exceeds `max(level, 1 − level)`. Every other sample is decided by
-    /// the winding number `w` of the rings at it: the square around it lies entirely inside
-    /// (`w = 1`, so `G ≥ mass > level`) or entirely outside (`w = 0`, `G ≤ 1 − mass < level`).
-    /// For the cubic kernel at level 1/2, δ* ≈ 0.3 R, so about a third of the band that
-    /// [`AreaSpline::sample`] evaluates, and no `f64` raster is allocated.
+    /// `self.sample(grid)?.mapv(|g| g >= level)`, but `G` is evaluated only at the samples that
+    /// no edge-free box decides. With `m(t)` the kernel's 1-D mass in `[−t, t]` and
+    /// `τ = max(level, 1 − level)`, three boxes are tried around each sample: a square of
+    /// half-width δ (`m(δ)² > τ`), a tall rectangle of half-widths `(a, R)` and a wide one of
+    /// `(R, a)` (`m(a) > τ`). If one of them meets no edge, the winding number `w` of the rings
+    /// is constant on it, and the kernel mass inside it (the tensor kernel's product of 1-D
+    /// masses) exceeds τ: `w = 1` gives `G > level`, `w = 0` gives `G < level`. For the cubic
+    /// kernel at level 1/2, δ ≈ 0.3 R and a ≈ 0.2 R, so along straight axis-parallel runs even
+    /// the samples half a pixel from the boundary are decided (for R < 2.5 px), and no `f64`
+    /// raster is allocated.
     ///
     /// Precondition for the shortcut: the winding number is 0 or 1 everywhere, as for simple,
     /// pairwise non-crossing rings with holes inside their outer ring (the output of
@@ -712,31 +715,37 @@ impl AreaSpline {
         let k = &*self.kernel.b;
         let (rows, cols) = (grid.rows, grid.cols);
         let target = level.max(1.0 - level);
-        let mass = |d: f64| {
-            let m = k.c(d) - k.c(-d);
-            m * m
-        };
-        if !(level > 0.0 && level < 1.0 && mass(k.radius) > target) {
+        // kernel mass in [−t, t] (1-D); the 2-D mass of a box is the product (tensor kernel)
+        let m1 = |t: f64| k.c(t) - k.c(-t);
+        if !(level > 0.0 && level < 1.0 && m1(k.radius) * m1(k.radius) > target) {
             return Ok(self.sample(grid)?.mapv(|g| g >= level));
         }
-        // smallest δ with mass(δ) > target, by bisection, then a safety margin
-        let (mut lo, mut hi) = (0.0f64, k.radius);
-        for _ in 0..80 {
-            let mid = 0.5 * (lo + hi);
-            if mass(mid) > target {
-                hi = mid;
-            } else {
-                lo = mid;
+        // smallest t with f(t) > target, by bisection on [0, R], then a safety margin
+        let smallest = |f: &dyn Fn(f64) -> f64| {
+            let (mut lo, mut hi) = (0.0f64, k.radius);
+            for _ in 0..80 {
+                let mid = 0.5 * (lo + hi);
+                if f(mid) > target {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
             }
-        }
-        let delta = hi * (1.0 + 1e-9) + 1e-12 * k.radius;
+            hi * (1.0 + 1e-9) + 1e-12 * k.radius
+        };
+        // the three edge-free boxes that decide a sample: a square of half-width δ, and a tall
+        // and a wide rectangle of half-widths (a, R) and (R, a) (mass m1(a)·1)
+        let delta = smallest(&|t| m1(t) * m1(t));
+        let a = smallest(&|t| m1(t));
+        let full = k.radius * (1.0 + 1e-9) + 1e-12 * k.radius;
+        let boxes = [(delta, delta), (a, full), (full, a)];
         let mut out = vec![false; rows * cols];
         const BAND: usize = 16;
         let band_len = BAND * cols;
         let work = |(bi, chunk): (usize, &mut [bool])| -> bool {
             let r0 = bi * BAND;
             let nr = chunk.len() / cols;
-            self.mask_band(grid, r0, nr, level, delta, chunk)
+            self.mask_band(grid, r0, nr, level, &boxes, chunk)
         };
         #[cfg(feature = "parallel")]
         let ok = {
@@ -760,15 +769,13 @@ impl AreaSpline {
         r0: usize,
         nr: usize,
         level: f64,
-        delta: f64,
+        boxes: &[(f64, f64); 3],
         out: &mut [bool],
     ) -> bool {
         let k = &*self.kernel.b;
         let r = k.radius;
         let cols = grid.cols;
         let n = nr * cols;
-        // 1. samples within δ (L∞) of an edge: the Minkowski sum of the edge and the square
-        let mut near = vec![false; n];
         let col_range = |x_lo: f64, x_hi: f64| -> (usize, usize) {
             let c0 = ((x_lo - grid.x0) / grid.dx).ceil().max(0.0);
             let c1 = ((x_hi - grid.x0) / grid.dx).floor() + 1.0;
@@ -783,28 +790,42 @@ impl AreaSpline {
             (a as usize, (b.max(a)) as usize)
         };
         let (yb0, yb1) = (grid.y(r0), grid.y(r0 + nr - 1));
-        for e in &self.edges {
-            let (ya, yb) = (e.a[1], e.b[1]);
-            if yb + delta < yb0 || ya - delta > yb1 {
-                continue;
-            }
-            let (ra, rb) = row_range(ya - delta, yb + delta);
-            for row in ra..rb {
-                let y = grid.y(row);
-                let (x_lo, x_hi) = if e.e2 > 0.0 {
-                    let t0 = (y - delta).max(ya);
-                    let t1 = (y + delta).min(yb);
-                    let xa = e.a[0] + e.m * (t0 - ya);
-                    let xb = e.a[0] + e.m * (t1 - ya);
-                    (xa.min(xb), xa.max(xb))
-                } else {
-                    (e.xmin, e.xmax)
-                };
-                let (c0, c1) = col_range(x_lo - delta, x_hi + delta);
-                let base = (row - r0) * cols;
-                for v in &mut near[base + c0.min(c1)..base + c1] {
-                    *v = true;
+        // 1. a sample is undecided ("near") when each of the three boxes around it meets an
+        //    edge: for each box, mark the Minkowski sum of every edge and the box
+        let mark = |hx: f64, hy: f64, hit: &mut [bool]| {
+            for e in &self.edges {
+                let (ya, yb) = (e.a[1], e.b[1]);
+                if yb + hy < yb0 || ya - hy > yb1 {
+                    continue;
                 }
+                let (ra, rb) = row_range(ya - hy, yb + hy);
+                for row in ra..rb {
+                    let y = grid.y(row);
+                    let (x_lo, x_hi) = if e.e2 > 0.0 {
+                        let t0 = (y - hy).max(ya);
+                        let t1 = (y + hy).min(yb);
+                        let xa = e.a[0] + e.m * (t0 - ya);
+                        let xb = e.a[0] + e.m * (t1 - ya);
+                        (xa.min(xb), xa.max(xb))
+                    } else {
+                        (e.xmin, e.xmax)
+                    };
+                    let (c0, c1) = col_range(x_lo - hx, x_hi + hx);
+                    let base = (row - r0) * cols;
+                    for v in &mut hit[base + c0.min(c1)..base + c1] {
+                        *v = true;
+                    }
+                }
+            }
+        };
+        let mut near = vec![false; n];
+        mark(boxes[0].0, boxes[0].1, &mut near);
+        let mut hit = vec![false; n];
+        for &(hx, hy) in &boxes[1..] {
+            hit.fill(false);
+            mark(hx, hy, &mut hit);
+            for (v, h) in near.iter_mut().zip(&hit) {
+                *v &= *h;
             }
         }
         // 2. G at the near samples (as in `sample_band`, skipping the others) and the winding

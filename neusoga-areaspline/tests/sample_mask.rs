@@ -31,7 +31,7 @@ fn check(rings: Vec<Vec<Point2<f64>>>, d: usize, h: f64, grid: &Grid, level: f64
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(48))]
+    #![proptest_config(ProptestConfig::with_cases(96))]
     /// Outer stars with a hole, thin necks included (radii down to 2 px, kernels up to 3 px),
     /// on unit and non-unit grids, every degree, levels around 1/2.
     #[test]
