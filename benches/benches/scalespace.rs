@@ -4,24 +4,12 @@
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
-use nalgebra::Point2;
+use neusoga_benches::curves::wobbly;
 use neusoga_benches::masks::{blob, thin};
 use neusoga_scalespace::{
     abstract_mask, abstract_partition, fuse, resample_closed, simplify_closed,
     smooth_closed_direct, smooth_closed_fft, trace, FusionOptions, GeometryOptions, TraceOptions,
 };
-
-/// A wobbly closed curve of `n` points (about 1 px apart for n = 10 000).
-fn wobbly(n: usize) -> Vec<Point2<f64>> {
-    (0..n)
-        .map(|i| {
-            let t = i as f64 / n as f64 * std::f64::consts::TAU;
-            let r =
-                1500.0 + 60.0 * (7.0 * t).sin() + 15.0 * (53.0 * t).cos() + 3.0 * (611.0 * t).sin();
-            Point2::new(r * t.cos(), r * t.sin())
-        })
-        .collect()
-}
 
 fn bench_trace(c: &mut Criterion) {
     let mut g = c.benchmark_group("scalespace/trace");

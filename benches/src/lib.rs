@@ -2,7 +2,8 @@
 //! live in `benches/benches/NAME.rs`).
 //!
 //! [`masks`] holds deterministic synthetic mask generators so that every area benchmarks the same
-//! kinds of input: a filled blob, thin strokes and the complement of the strokes.
+//! kinds of input: a filled blob, thin strokes and the complement of the strokes; [`curves`]
+//! holds the closed test curve of the contour benchmarks.
 
 pub mod masks {
     //! Deterministic benchmark masks, `Array2<bool>` indexed `[row, col]`.
@@ -189,5 +190,26 @@ pub mod masks {
             let tiny = blob(1, 1, 3);
             assert_eq!(tiny.dim(), (1, 1));
         }
+    }
+}
+
+pub mod curves {
+    //! Deterministic closed curves for the contour benchmarks.
+
+    use nalgebra::Point2;
+
+    /// A wobbly closed curve of `n` points around the origin (radius about 1500 px with three
+    /// harmonics; points about 1 px apart for n = 10 000).
+    pub fn wobbly(n: usize) -> Vec<Point2<f64>> {
+        (0..n)
+            .map(|i| {
+                let t = i as f64 / n as f64 * std::f64::consts::TAU;
+                let r = 1500.0
+                    + 60.0 * (7.0 * t).sin()
+                    + 15.0 * (53.0 * t).cos()
+                    + 3.0 * (611.0 * t).sin();
+                Point2::new(r * t.cos(), r * t.sin())
+            })
+            .collect()
     }
 }

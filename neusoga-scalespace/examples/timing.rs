@@ -8,8 +8,8 @@ mod bench_masks;
 
 use std::time::Instant;
 
+use bench_masks::curves::wobbly;
 use bench_masks::masks::{blob, thin};
-use nalgebra::Point2;
 use neusoga_scalespace::{
     abstract_mask, fuse, resample_closed, simplify_closed, smooth_closed_direct, smooth_closed_fft,
     trace, FusionOptions, GeometryOptions, TraceOptions,
@@ -25,17 +25,6 @@ fn median_ms<T>(reps: usize, mut f: impl FnMut() -> T) -> f64 {
         .collect();
     v.sort_by(|a, b| a.total_cmp(b));
     v[v.len() / 2]
-}
-
-fn wobbly(n: usize) -> Vec<Point2<f64>> {
-    (0..n)
-        .map(|i| {
-            let t = i as f64 / n as f64 * std::f64::consts::TAU;
-            let r =
-                1500.0 + 60.0 * (7.0 * t).sin() + 15.0 * (53.0 * t).cos() + 3.0 * (611.0 * t).sin();
-            Point2::new(r * t.cos(), r * t.sin())
-        })
-        .collect()
 }
 
 fn main() {
