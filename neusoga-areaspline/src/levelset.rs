@@ -39,7 +39,7 @@ pub fn level_set<F: Field + ?Sized>(
 /// the input rings: the region `{field > level}` lies to the left, so outer boundaries have
 /// positive shoelace area and holes negative.
 ///
-/// `raster` must be `field` sampled on `grid` (`[row, col]`), e.g. [`AreaSpline::sample`]
+/// `raster` must be `field` sampled on `grid` (`[row, col]`), e.g. [`AreaSpline::sample`](crate::AreaSpline::sample)
 /// (crate::AreaSpline::sample). Marching squares runs on it, with saddles resolved by the
 /// field's value at the cell centre; each vertex is then moved onto the curve by Newton steps
 /// along the analytic gradient (a step that would leave the vertex's neighbourhood is

@@ -59,8 +59,10 @@
 //! `G` is evaluated (exactly as above) only at samples where every one of three boxes around
 //! the sample (a square, a tall and a wide rectangle, sized so that the kernel's mass inside
 //! exceeds `max(level, 1 − level)`) meets an edge; every other sample is decided by the winding
-//! number of the rings. Exact for rings whose winding number is 0 or 1 (otherwise it
-//! thresholds [`AreaSpline::sample`]).
+//! number of the rings; at level 1/2 also every sample whose support square meets a single
+//! edge (the half-plane rule: the kernel is point-symmetric). Exact for rings whose winding
+//! number is 0 or 1 (otherwise it thresholds [`AreaSpline::sample`]);
+//! [`AreaSpline::sample_mask_with_stats`] counts the evaluations.
 //!
 //! ## Example
 //! ```

@@ -690,8 +690,20 @@ impl AreaSpline {
     /// is constant on it, and the kernel mass inside it (the tensor kernel's product of 1-D
     /// masses) exceeds τ: `w = 1` gives `G > level`, `w = 0` gives `G < level`. For the cubic
     /// kernel at level 1/2, δ ≈ 0.3 R and a ≈ 0.2 R, so along straight axis-parallel runs even
-    /// the samples half a pixel from the boundary are decided (for R < 2.5 px), and no `f64`
-    /// raster is allocated.
+    /// the samples half a pixel from the boundary are decided (for R < 2.5 px).
+    ///
+    /// At `level = 1/2` a fourth rule applies (the half-plane rule): if exactly one edge `e`
+    /// (of multiplicity ±1) meets the kernel's support square around a sample, the rings
+    /// coincide with a half-plane there (edges form closed chains, so `e` crosses the square),
+    /// and since the kernel is point-symmetric, the half-plane containing the sample carries
+    /// more than half of the mass: `G ≥ 1/2` iff the winding number at the sample is 1. So
+    /// along every straight edge only the samples near its ends and near other edges are
+    /// evaluated. Samples within `10⁻⁷ R` of the edge's line (ties, `G = 1/2` exactly) are
+    /// evaluated.
+    ///
+    /// The work is done row by row on sorted interval lists (winding spans, the unions of the
+    /// boxes' Minkowski sums with the edges): no per-sample scratch array and no `f64`
+    /// raster; the cost is `O(Σ_e (|Δy| + 2R))` list entries plus the evaluations.
     ///
     /// Precondition for the shortcut: the winding number is 0 or 1 everywhere, as for simple,
     /// pairwise non-crossing rings with holes inside their outer ring (the output of
@@ -711,14 +723,29 @@ impl AreaSpline {
     /// assert_eq!(mask, s.sample(&grid).unwrap().mapv(|g| g >= 0.5));
     /// ```
     pub fn sample_mask(&self, grid: &Grid, level: f64) -> Result<Array2<bool>, SplineError> {
+        self.sample_mask_with_stats(grid, level).map(|(m, _)| m)
+    }
+
+    /// [`AreaSpline::sample_mask`] plus counters of the work done: `direct_evaluations` counts
+    /// the exact per-edge evaluations (only at the samples that neither a box nor, at level
+    /// 1/2, the half-plane rule decides).
+    pub fn sample_mask_with_stats(
+        &self,
+        grid: &Grid,
+        level: f64,
+    ) -> Result<(Array2<bool>, RasterStats), SplineError> {
         grid.validate()?;
         let k = &*self.kernel.b;
         let (rows, cols) = (grid.rows, grid.cols);
         let target = level.max(1.0 - level);
+        let thresholded = |s: &Self| -> Result<(Array2<bool>, RasterStats), SplineError> {
+            let (g, stats) = s.sample_with_stats(grid)?;
+            Ok((g.mapv(|g| g >= level), stats))
+        };
         // kernel mass in [−t, t] (1-D); the 2-D mass of a box is the product (tensor kernel)
         let m1 = |t: f64| k.c(t) - k.c(-t);
         if !(level > 0.0 && level < 1.0 && m1(k.radius) * m1(k.radius) > target) {
-            return Ok(self.sample(grid)?.mapv(|g| g >= level));
+            return thresholded(self);
         }
         // smallest t with f(t) > target, by bisection on [0, R], then a safety margin
         let smallest = |f: &dyn Fn(f64) -> f64| {
@@ -737,32 +764,47 @@ impl AreaSpline {
         // and a wide rectangle of half-widths (a, R) and (R, a) (mass m1(a)·1)
         let delta = smallest(&|t| m1(t) * m1(t));
         let a = smallest(&|t| m1(t));
-        let full = k.radius * (1.0 + 1e-9) + 1e-12 * k.radius;
+        let full = full_width(k.radius);
         let boxes = [(delta, delta), (a, full), (full, a)];
+        let half_plane = level == 0.5;
         let mut out = vec![false; rows * cols];
         const BAND: usize = 16;
         let band_len = BAND * cols;
-        let work = |(bi, chunk): (usize, &mut [bool])| -> bool {
+        let work = |(bi, chunk): (usize, &mut [bool])| -> Option<usize> {
             let r0 = bi * BAND;
             let nr = chunk.len() / cols;
-            self.mask_band(grid, r0, nr, level, &boxes, chunk)
+            self.mask_band(grid, r0, nr, level, &boxes, half_plane, chunk)
         };
         #[cfg(feature = "parallel")]
-        let ok = {
+        let evaluations: Option<Vec<usize>> = {
             use rayon::prelude::*;
-            out.par_chunks_mut(band_len).enumerate().all(work)
+            out.par_chunks_mut(band_len).enumerate().map(work).collect()
         };
         #[cfg(not(feature = "parallel"))]
-        let ok = out.chunks_mut(band_len).enumerate().all(work);
-        if !ok {
+        let evaluations: Option<Vec<usize>> =
+            out.chunks_mut(band_len).enumerate().map(work).collect();
+        let Some(evaluations) = evaluations else {
             // a winding number other than 0 or 1: no shortcut
-            return Ok(self.sample(grid)?.mapv(|g| g >= level));
-        }
-        Array2::from_shape_vec((rows, cols), out).map_err(|_| grid.error("the grid is too large"))
+            return thresholded(self);
+        };
+        let stats = RasterStats {
+            pixels: rows * cols,
+            direct_evaluations: evaluations.iter().sum(),
+            row_carries: 0,
+        };
+        let mask = Array2::from_shape_vec((rows, cols), out)
+            .map_err(|_| grid.error("the grid is too large"))?;
+        Ok((mask, stats))
     }
 
-    /// Rows `r0 .. r0 + nr` of [`AreaSpline::sample_mask`]; `false` if a decided sample has a
-    /// winding number other than 0 or 1.
+    /// Rows `r0 .. r0 + nr` of [`AreaSpline::sample_mask`]: the number of exact per-edge
+    /// evaluations, or `None` if a decided sample has a winding number other than 0 or 1.
+    ///
+    /// Works row by row on sorted lists, never on per-sample arrays: the crossings of the row
+    /// give the winding number as spans (filled into `out`), each box gives the union of the
+    /// column intervals its Minkowski sums with the edges cover, and only the samples in the
+    /// intersection of the three unions ("near") are looked at one by one.
+    #[allow(clippy::too_many_arguments)]
     fn mask_band(
         &self,
         grid: &Grid,
@@ -770,86 +812,99 @@ impl AreaSpline {
         nr: usize,
         level: f64,
         boxes: &[(f64, f64); 3],
+        half_plane: bool,
         out: &mut [bool],
-    ) -> bool {
+    ) -> Option<usize> {
         let k = &*self.kernel.b;
         let r = k.radius;
+        let full = full_width(r);
         let cols = grid.cols;
-        let n = nr * cols;
         let col_range = |x_lo: f64, x_hi: f64| -> (usize, usize) {
             let c0 = ((x_lo - grid.x0) / grid.dx).ceil().max(0.0);
             let c1 = ((x_hi - grid.x0) / grid.dx).floor() + 1.0;
-            (
+            let (c0, c1) = (
                 c0.min(cols as f64) as usize,
                 c1.clamp(0.0, cols as f64) as usize,
-            )
+            );
+            (c0.min(c1), c1)
         };
-        let row_range = |y_lo: f64, y_hi: f64| -> (usize, usize) {
-            let a = ((y_lo - grid.y0) / grid.dy).ceil().max(r0 as f64);
-            let b = (((y_hi - grid.y0) / grid.dy).floor() + 1.0).min((r0 + nr) as f64);
-            (a as usize, (b.max(a)) as usize)
+        // the columns whose box of half-widths (hx, hy) at row y meets edge e (closed:
+        // conservative), or None
+        let covered = |e: &Edge, y: f64, hx: f64, hy: f64| -> Option<(usize, usize)> {
+            let (ya, yb) = (e.a[1], e.b[1]);
+            if !(y + hy >= ya && y - hy <= yb) {
+                return None;
+            }
+            let (x_lo, x_hi) = if e.e2 > 0.0 {
+                let t0 = (y - hy).max(ya);
+                let t1 = (y + hy).min(yb);
+                let xa = e.a[0] + e.m * (t0 - ya);
+                let xb = e.a[0] + e.m * (t1 - ya);
+                (xa.min(xb), xa.max(xb))
+            } else {
+                (e.xmin, e.xmax)
+            };
+            let (c0, c1) = col_range(x_lo - hx, x_hi + hx);
+            (c0 < c1).then_some((c0, c1))
         };
+        // the edges that can matter to this band
         let (yb0, yb1) = (grid.y(r0), grid.y(r0 + nr - 1));
-        // 1. a sample is undecided ("near") when each of the three boxes around it meets an
-        //    edge: for each box, mark the Minkowski sum of every edge and the box
-        let mark = |hx: f64, hy: f64, hit: &mut [bool]| {
-            for e in &self.edges {
-                let (ya, yb) = (e.a[1], e.b[1]);
-                if yb + hy < yb0 || ya - hy > yb1 {
-                    continue;
+        let reach = full.max(boxes[0].1) * 2.0 + grid.dy;
+        let band_edges: Vec<u32> = (0..self.edges.len() as u32)
+            .filter(|&i| {
+                let e = &self.edges[i as usize];
+                e.b[1] + reach >= yb0 && e.a[1] - reach <= yb1
+            })
+            .collect();
+        let mut cross: Vec<(f64, i32)> = Vec::new();
+        let mut ivs: [Vec<(usize, usize)>; 3] = Default::default();
+        let mut united: [Vec<(usize, usize)>; 3] = Default::default();
+        let mut near: Vec<(usize, usize)> = Vec::new();
+        let mut tmp: Vec<(usize, usize)> = Vec::new();
+        let mut squares: Vec<(usize, usize, u32)> = Vec::new();
+        let mut ents: Vec<(u32, RowCtx, usize, usize)> = Vec::new();
+        let mut groups: Vec<(usize, f64)> = Vec::new();
+        let mut spans: Vec<(usize, i32)> = Vec::new();
+        let mut local_sq: Vec<(usize, usize, u32)> = Vec::new();
+        let mut local_ents: Vec<(u32, RowCtx, usize, usize)> = Vec::new();
+        let mut evaluations = 0usize;
+        for (i, orow) in out.chunks_exact_mut(cols).enumerate() {
+            let row = r0 + i;
+            let y = grid.y(row);
+            cross.clear();
+            squares.clear();
+            ents.clear();
+            for v in &mut ivs {
+                v.clear();
+            }
+            for &ei in &band_edges {
+                let e = &self.edges[ei as usize];
+                if e.e2 > 0.0 {
+                    if y >= e.a[1] && y < e.b[1] {
+                        cross.push((e.a[0] + e.m * (y - e.a[1]), e.w as i32));
+                    }
+                    if let Some(ctx) = RowCtx::new(k, e, y - e.a[1]) {
+                        let (c_lo, c_far) = row_columns(k, e, grid, &ctx);
+                        ents.push((ei, ctx, c_lo, c_far));
+                    }
                 }
-                let (ra, rb) = row_range(ya - hy, yb + hy);
-                for row in ra..rb {
-                    let y = grid.y(row);
-                    let (x_lo, x_hi) = if e.e2 > 0.0 {
-                        let t0 = (y - hy).max(ya);
-                        let t1 = (y + hy).min(yb);
-                        let xa = e.a[0] + e.m * (t0 - ya);
-                        let xb = e.a[0] + e.m * (t1 - ya);
-                        (xa.min(xb), xa.max(xb))
-                    } else {
-                        (e.xmin, e.xmax)
-                    };
-                    let (c0, c1) = col_range(x_lo - hx, x_hi + hx);
-                    let base = (row - r0) * cols;
-                    for v in &mut hit[base + c0.min(c1)..base + c1] {
-                        *v = true;
+                for (b, &(hx, hy)) in boxes.iter().enumerate() {
+                    if let Some(iv) = covered(e, y, hx, hy) {
+                        ivs[b].push(iv);
+                    }
+                }
+                if half_plane {
+                    if let Some((c0, c1)) = covered(e, y, full, full) {
+                        squares.push((c0, c1, ei));
                     }
                 }
             }
-        };
-        let mut near = vec![false; n];
-        mark(boxes[0].0, boxes[0].1, &mut near);
-        let mut hit = vec![false; n];
-        for &(hx, hy) in &boxes[1..] {
-            hit.fill(false);
-            mark(hx, hy, &mut hit);
-            for (v, h) in near.iter_mut().zip(&hit) {
-                *v &= *h;
-            }
-        }
-        // 2. G at the near samples (as in `sample_band`, skipping the others) and the winding
-        //    number at all samples (−w for every crossing edge to the left: the R → 0 limit of
-        //    the far-left constant)
-        let mut value = vec![0.0f64; n];
-        let mut carry = vec![0.0f64; n];
-        let mut wind = vec![0i32; n];
-        for e in &self.edges {
-            if !(e.e2 > 0.0) {
-                continue;
-            }
-            if e.b[1] + r < yb0 || e.a[1] - r > yb1 {
-                continue;
-            }
-            // winding: rows with a.y <= y < b.y, first sample strictly right of the crossing
-            let wi = e.w as i32;
-            let (wa, wb) = row_range(e.a[1], e.b[1]);
-            for row in wa..wb {
-                let y = grid.y(row);
-                if !(y >= e.a[1] && y < e.b[1]) {
-                    continue;
-                }
-                let xc = e.a[0] + e.m * (y - e.a[1]);
+            // winding spans: from column c on (the first sample strictly right of the crossing)
+            cross.sort_by(|a, b| a.0.total_cmp(&b.0));
+            spans.clear();
+            spans.push((0, 0));
+            let mut w = 0i32;
+            for &(xc, wi) in &cross {
                 let mut c =
                     (((xc - grid.x0) / grid.dx).floor() + 1.0).clamp(0.0, cols as f64) as usize;
                 while c > 0 && grid.x(c - 1) > xc {
@@ -858,43 +913,124 @@ impl AreaSpline {
                 while c < cols && grid.x(c) <= xc {
                     c += 1;
                 }
-                if c < cols {
-                    wind[(row - r0) * cols + c] -= wi;
+                w -= wi;
+                spans.push((c, w));
+            }
+            spans.push((cols, 0));
+            for s in spans.windows(2) {
+                let ((c0, w), (c1, _)) = (s[0], s[1]);
+                orow[c0.min(c1)..c1].fill(w == 1);
+            }
+            // near: the intersection of the three unions
+            for (b, v) in ivs.iter_mut().enumerate() {
+                union_into(v, &mut united[b]);
+            }
+            intersect_into(&united[0], &united[1], &mut tmp);
+            intersect_into(&tmp, &united[2], &mut near);
+            // a decided sample (outside `near`) must have winding 0 or 1
+            let mut ni = 0;
+            for s in spans.windows(2) {
+                let ((c0, w), (c1, _)) = (s[0], s[1]);
+                if c0 >= c1 || w as u32 <= 1 {
+                    continue;
+                }
+                // is [c0, c1) inside one near interval?
+                while ni < near.len() && near[ni].1 <= c0 {
+                    ni += 1;
+                }
+                if !(ni < near.len() && near[ni].0 <= c0 && near[ni].1 >= c1) {
+                    return None;
                 }
             }
-            edge_rows(k, e, grid, r0, nr, |row, ctx, c_lo, c_far| {
-                let base = (row - r0) * cols;
-                let vrow = &mut value[base..base + cols];
-                let nrow = &near[base..base + cols];
-                for c in c_lo..c_far {
-                    if nrow[c] {
-                        vrow[c] += e.w * ctx.value(k, e, grid.x(c) - e.a[0]);
-                    }
-                }
+            if near.is_empty() {
+                continue;
+            }
+            // the far-left constants in column order, summed as `sample_band` sums them
+            groups.clear();
+            for &(ei, ctx, _, c_far) in &ents {
                 if c_far < cols && ctx.far != 0.0 {
-                    carry[base + c_far] += e.w * ctx.far;
+                    groups.push((c_far, self.edges[ei as usize].w * ctx.far));
                 }
-            });
-        }
-        for i in 0..nr {
-            let base = i * cols;
-            let mut acc = 0.0;
-            let mut w = 0i32;
-            for c in 0..cols {
-                acc += carry[base + c];
-                w += wind[base + c];
-                out[base + c] = if near[base + c] {
-                    value[base + c] + acc >= level
+            }
+            groups.sort_by_key(|g| g.0); // stable: edge order within a column
+            let mut merged = 0;
+            for j in 0..groups.len() {
+                if merged > 0 && groups[merged - 1].0 == groups[j].0 {
+                    groups[merged - 1].1 += groups[j].1;
                 } else {
-                    match w {
-                        0 => false,
-                        1 => true,
-                        _ => return false,
+                    groups[merged] = groups[j];
+                    merged += 1;
+                }
+            }
+            groups.truncate(merged);
+            let mut acc = 0.0;
+            for g in &mut groups {
+                acc += g.1;
+                g.1 = acc;
+            }
+            // the near samples, left to right, each near interval with the squares and the
+            // edge contexts that overlap it
+            // (a sweep: both lists sorted by start; near intervals are disjoint and ascending)
+            squares.sort_unstable_by_key(|q| q.0);
+            ents.retain(|t| t.2 < t.3);
+            ents.sort_by_key(|t| t.2);
+            local_sq.clear();
+            let mut active: Vec<(u32, RowCtx, usize, usize)> = Vec::new();
+            let (mut qi, mut ti) = (0usize, 0usize);
+            let (mut si, mut gi) = (0usize, 0usize);
+            for &(n0, n1) in &near {
+                local_sq.retain(|q| q.1 > n0);
+                while qi < squares.len() && squares[qi].0 < n1 {
+                    if squares[qi].1 > n0 {
+                        local_sq.push(squares[qi]);
                     }
-                };
+                    qi += 1;
+                }
+                active.retain(|t| t.3 > n0);
+                while ti < ents.len() && ents[ti].2 < n1 {
+                    if ents[ti].3 > n0 {
+                        active.push(ents[ti]);
+                    }
+                    ti += 1;
+                }
+                // summed in edge order, as `sample_band` sums
+                local_ents.clear();
+                local_ents.extend(active.iter().copied());
+                local_ents.sort_unstable_by_key(|t| t.0);
+                for c in n0..n1 {
+                    while si + 1 < spans.len() && spans[si + 1].0 <= c {
+                        si += 1;
+                    }
+                    let wc = spans[si].1;
+                    if half_plane && wc as u32 <= 1 {
+                        // exactly one edge meets the support square: the half-plane rule
+                        let mut hits = local_sq.iter().filter(|q| q.0 <= c && c < q.1);
+                        if let (Some(&(_, _, ei)), None) = (hits.next(), hits.next()) {
+                            let e = &self.edges[ei as usize];
+                            let (px, py) = (grid.x(c) - e.a[0], y - e.a[1]);
+                            let cross = e.e1 * py - e.e2 * px;
+                            if e.w.abs() == 1.0 && cross.abs() > 1e-7 * r * e.e1.hypot(e.e2) {
+                                continue; // `orow[c]` already holds `wc == 1`
+                            }
+                        }
+                    }
+                    let mut value = 0.0;
+                    for (ei, ctx, c_lo, c_far) in &local_ents {
+                        if *c_lo <= c && c < *c_far {
+                            let e = &self.edges[*ei as usize];
+                            value += e.w * ctx.value(k, e, grid.x(c) - e.a[0]);
+                            evaluations += 1;
+                        }
+                    }
+                    while gi < groups.len() && groups[gi].0 <= c {
+                        gi += 1;
+                    }
+                    let acc = if gi == 0 { 0.0 } else { groups[gi - 1].1 };
+                    orow[c] = value + acc >= level;
+                }
             }
         }
-        true
+        Some(evaluations)
     }
 
     /// [`AreaSpline::sample`] plus counters of the work done.
@@ -983,6 +1119,12 @@ impl AreaSpline {
     }
 }
 
+/// `r` with the safety margin of the decided-box test (so that rounding cannot shrink a box).
+#[inline]
+fn full_width(r: f64) -> f64 {
+    r * (1.0 + 1e-9) + 1e-12 * r
+}
+
 /// For every row of the band `r0 .. r0 + nr` where the non-horizontal edge `e` meets the kernel
 /// window: `f(row, context, c_lo, c_far)`, where columns `c_lo .. c_far` need the direct
 /// evaluation and columns from `c_far` on receive the exact far-left constant `context.far`.
@@ -996,7 +1138,6 @@ fn edge_rows(
     mut f: impl FnMut(usize, &RowCtx, usize, usize),
 ) {
     let r = k.radius;
-    let cols = grid.cols;
     let lo = (((e.a[1] - r - grid.y0) / grid.dy).floor() - 1.0).max(r0 as f64);
     let hi = (((e.b[1] + r - grid.y0) / grid.dy).ceil() + 1.0).min((r0 + nr - 1) as f64);
     if !(lo <= hi) {
@@ -1007,19 +1148,59 @@ fn edge_rows(
         let Some(ctx) = RowCtx::new(k, e, beta) else {
             continue;
         };
-        let alpha_of = |c: usize| grid.x(c) - e.a[0];
-        // first column that is not far-right, first column that is far-left
-        let (ox0, ox1) = ctx.xs(e, 0.0);
-        let off_min = ox0.min(ox1);
-        let off_max = ox0.max(ox1);
-        let c_lo = first_col(cols, (e.a[0] - r - off_max - grid.x0) / grid.dx, |c| {
-            !ctx.is_far_right(e, alpha_of(c), r)
-        });
-        let c_far = first_col(cols, (e.a[0] + r - off_min - grid.x0) / grid.dx, |c| {
-            ctx.is_far_left(e, alpha_of(c), r)
-        })
-        .max(c_lo);
+        let (c_lo, c_far) = row_columns(k, e, grid, &ctx);
         f(row, &ctx, c_lo, c_far);
+    }
+}
+
+/// For the row context `ctx` of edge `e`: `(c_lo, c_far)`, the first column that is not
+/// far-right and the first column that is far-left (at least `c_lo`).
+#[inline]
+fn row_columns(k: &Bspline1, e: &Edge, grid: &Grid, ctx: &RowCtx) -> (usize, usize) {
+    let r = k.radius;
+    let cols = grid.cols;
+    let alpha_of = |c: usize| grid.x(c) - e.a[0];
+    let (ox0, ox1) = ctx.xs(e, 0.0);
+    let off_min = ox0.min(ox1);
+    let off_max = ox0.max(ox1);
+    let c_lo = first_col(cols, (e.a[0] - r - off_max - grid.x0) / grid.dx, |c| {
+        !ctx.is_far_right(e, alpha_of(c), r)
+    });
+    let c_far = first_col(cols, (e.a[0] + r - off_min - grid.x0) / grid.dx, |c| {
+        ctx.is_far_left(e, alpha_of(c), r)
+    })
+    .max(c_lo);
+    (c_lo, c_far)
+}
+
+/// Sorts `v` (half-open column intervals) and writes their union to `out`, merging
+/// overlapping and touching intervals.
+fn union_into(v: &mut [(usize, usize)], out: &mut Vec<(usize, usize)>) {
+    out.clear();
+    v.sort_unstable();
+    for &(a, b) in v.iter() {
+        match out.last_mut() {
+            Some(last) if a <= last.1 => last.1 = last.1.max(b),
+            _ => out.push((a, b)),
+        }
+    }
+}
+
+/// The intersection of two sorted lists of disjoint half-open intervals, into `out`.
+fn intersect_into(x: &[(usize, usize)], y: &[(usize, usize)], out: &mut Vec<(usize, usize)>) {
+    out.clear();
+    let (mut i, mut j) = (0, 0);
+    while i < x.len() && j < y.len() {
+        let a = x[i].0.max(y[j].0);
+        let b = x[i].1.min(y[j].1);
+        if a < b {
+            out.push((a, b));
+        }
+        if x[i].1 < y[j].1 {
+            i += 1;
+        } else {
+            j += 1;
+        }
     }
 }
 

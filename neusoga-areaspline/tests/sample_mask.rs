@@ -54,6 +54,66 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    /// Level 1/2, where the half-plane rule decides samples whose support square meets one
+    /// edge: smooth stars, and stars with vertices on the half-pixel lattice, whose edges pass
+    /// exactly through pixel centres (ties, G = 1/2 exactly: evaluated, not decided).
+    #[test]
+    fn equals_thresholded_raster_at_one_half(
+        outer in prop::collection::vec(6.0f64..30.0, 5..40),
+        hole in prop::collection::vec(1.0f64..4.0, 3..12),
+        d in 0usize..=4,
+        h in 0.2f64..3.0,
+        lattice in any::<bool>(),
+        with_hole in any::<bool>(),
+    ) {
+        let snap = |ring: Vec<Point2<f64>>| -> Vec<Point2<f64>> {
+            if !lattice {
+                return ring;
+            }
+            let mut v: Vec<Point2<f64>> = ring
+                .into_iter()
+                .map(|p| Point2::new((2.0 * p.x).round() / 2.0, (2.0 * p.y).round() / 2.0))
+                .collect();
+            v.dedup();
+            v
+        };
+        let mut rings = vec![snap(star(32.0, 32.0, &outer, true))];
+        if with_hole {
+            rings.push(snap(star(32.0, 32.0, &hole, false)));
+        }
+        rings.retain(|r| r.len() >= 3);
+        prop_assume!(!rings.is_empty());
+        check(rings, d, h, &Grid::pixel_centers(64, 64), 0.5);
+    }
+}
+
+#[test]
+fn the_half_plane_rule_saves_most_evaluations_on_long_edges() {
+    // a large tilted square: away from its four corners every support square meets one edge
+    let (c, s) = (0.5f64.cos(), 0.5f64.sin());
+    let ring: Vec<Point2<f64>> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
+        .iter()
+        .map(|&(x, y)| Point2::new(64.0 + 40.0 * (c * x - s * y), 64.0 + 40.0 * (s * x + c * y)))
+        .collect();
+    let spline = AreaSpline::new(vec![ring], Kernel::from_radius(3, 2.0).unwrap()).unwrap();
+    let grid = Grid::pixel_centers(128, 128);
+    let (at_half, half) = spline.sample_mask_with_stats(&grid, 0.5).unwrap();
+    let (_, near_half) = spline.sample_mask_with_stats(&grid, 0.5 + 1e-9).unwrap();
+    let (raster, full) = spline.sample_with_stats(&grid).unwrap();
+    assert_eq!(at_half, raster.mapv(|g| g >= 0.5));
+    // the boxes alone already skip most of the raster's evaluations; the rule skips most of
+    // the rest (only the corners remain)
+    assert!(near_half.direct_evaluations < full.direct_evaluations / 2);
+    assert!(
+        half.direct_evaluations * 5 < near_half.direct_evaluations,
+        "{} vs {}",
+        half.direct_evaluations,
+        near_half.direct_evaluations
+    );
+}
+
 #[test]
 fn thin_strokes_and_touching_squares() {
     // 1-px gaps and 1-px bars: everything near the boundary, the winding shortcut elsewhere
