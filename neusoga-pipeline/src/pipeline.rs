@@ -14,8 +14,10 @@
 //!   ε_DP = `DP_FACTOR`·E, and the kernel radius R is the largest radius whose corner
 //!   rounding (≈ `corner_cut(d)`·h at a right angle, R = (d+1)h/2) stays within
 //!   `CORNER_FACTOR`·E, bounded by the smallest structural core radius (so thin parts survive)
-//!   and at least [`PipelineOptions::min_radius`]. σ_c, σ_f, σ_w keep the paper's values scaled
-//!   by the observation's size / 512 (at least 1): τ alone decides where the fine curve is kept.
+//!   and at least [`PipelineOptions::min_radius`]. σ_c and σ_w keep the paper's values scaled
+//!   by the observation's size / 512 (at least 1), σ_f is that scaled value but at most
+//!   `SIGMA_FINE_FACTOR`·E (the fine curve must follow corners within the bound), and τ
+//!   decides where the fine curve is kept.
 //!   Rings down to a single pixel are kept, and tiny or one-pixel-wide rings (|area| ≤
 //!   `KEEP_TRACED_AREA`, mean width ≤ `KEEP_TRACED_WIDTH`) keep their traced contour, so that
 //!   the Betti check can preserve one-pixel holes, specks and slits; a control polygon keeps
@@ -56,9 +58,13 @@ use crate::metrics::{self, CurveDistance};
 use crate::observe::Observation;
 
 /// τ = `TAU_FACTOR` · E in the error-bounded mode.
-pub const TAU_FACTOR: f64 = 0.5;
+pub const TAU_FACTOR: f64 = 0.125;
 /// ε_DP = `DP_FACTOR` · E in the error-bounded mode.
 pub const DP_FACTOR: f64 = 0.5;
+/// σ_f ≤ `SIGMA_FINE_FACTOR` · E in the error-bounded mode: the fine scale's Gaussian
+/// rounds a corner by about σ_f, so it follows the error bound (the paper's σ_f = 1.5 px cut
+/// sharp corners of real masks by 1–2 px whatever E was).
+pub const SIGMA_FINE_FACTOR: f64 = 0.5;
 /// The kernel's corner rounding may use `CORNER_FACTOR` · E.
 pub const CORNER_FACTOR: f64 = 0.5;
 /// Smallest ring perimeter kept by stage G in the error-bounded mode, px (a single pixel's
@@ -460,6 +466,7 @@ impl Pipeline {
                 g.fusion.sigma_coarse *= s;
                 g.fusion.sigma_fine *= s;
                 g.fusion.sigma_weight *= s;
+                g.fusion.sigma_fine = g.fusion.sigma_fine.min(SIGMA_FINE_FACTOR * o.max_error);
                 g.fusion.tau = TAU_FACTOR * o.max_error;
                 g.dp_tolerance = DP_FACTOR * o.max_error;
                 // Keep every ring down to a single pixel (perimeter 2.83, area 0.5): the Betti
@@ -483,6 +490,119 @@ impl Pipeline {
             scale,
             geometry: g,
         }
+    }
+
+    /// Stage G for the segmentation's parts: one part, a partition (shared arcs), or
+    /// separately abstracted overlapping parts.
+    #[allow(clippy::type_complexity)]
+    fn geometry(
+        &self,
+        segmentation: &Segmentation,
+        geometry_options: &GeometryOptions,
+        rows: usize,
+        cols: usize,
+    ) -> Result<(PartsGeometry, Vec<Vec<Vec<Point2<f64>>>>, CompositionMode), PipelineError> {
+        Ok(if segmentation.parts.len() == 1 {
+            let g = neusoga_scalespace::abstract_mask(
+                segmentation.parts[0].mask.view(),
+                geometry_options,
+            )?;
+            let rings = vec![g.rings.clone()];
+            (
+                PartsGeometry::Separate(vec![g]),
+                rings,
+                CompositionMode::Sum,
+            )
+        } else if segmentation.partition {
+            let labels = segmentation.labels(rows, cols);
+            let pg = neusoga_scalespace::abstract_partition(labels.view(), geometry_options)?;
+            let rings = pg.parts.clone();
+            (
+                PartsGeometry::Partition(Box::new(pg)),
+                rings,
+                CompositionMode::Sum,
+            )
+        } else {
+            let mut gs = Vec::new();
+            for p in &segmentation.parts {
+                gs.push(neusoga_scalespace::abstract_mask(
+                    p.mask.view(),
+                    geometry_options,
+                )?);
+            }
+            let rings = gs.iter().map(|g| g.rings.clone()).collect();
+            let comp = match self.options.overlap {
+                Overlap::SmoothUnion => CompositionMode::SmoothUnion,
+                Overlap::RUnion => CompositionMode::RUnion,
+            };
+            (PartsGeometry::Separate(gs), rings, comp)
+        })
+    }
+
+    /// The Betti-check search over the candidate radii: the first (largest) radius whose
+    /// `{G ≥ 1/2}` has the Betti numbers `target`: R₀, then R₁, then the floor, then
+    /// bisection. Returns the model, its mask, the kernel, and whether the topology was kept.
+    #[allow(clippy::too_many_arguments)]
+    fn radius_search(
+        &self,
+        part_rings: &[Vec<Vec<Point2<f64>>>],
+        radii: &[f64],
+        target: Betti,
+        composition: CompositionMode,
+        grid: &Grid,
+        obs: &Observation,
+        conn: neusoga_topo::Connectivity,
+        tried: &mut Vec<f64>,
+    ) -> Result<(Model, Array2<bool>, Kernel, bool), PipelineError> {
+        let (rows, cols) = obs.mask.dim();
+        let d = self.options.degree;
+        let mut synthesise =
+            |k: usize| -> Result<(Model, Array2<bool>, Kernel, bool), PipelineError> {
+                let radius = radii[k];
+                tried.push(radius);
+                let kernel = Kernel::from_radius(d, radius)?;
+                let model = build_model(
+                    part_rings,
+                    &kernel,
+                    composition,
+                    cols,
+                    rows,
+                    Some(&obs.frame),
+                );
+                // {G ≥ 1/2} directly: G is evaluated only near the control polygons
+                let model_mask = model.field()?.sample_mask(grid, LEVEL)?;
+                let ok =
+                    !self.options.betti_check || betti_numbers(model_mask.view(), conn) == target;
+                Ok((model, model_mask, kernel, ok))
+            };
+        let first = synthesise(0)?;
+        let last_k = radii.len() - 1;
+        if first.3 || last_k == 0 {
+            return Ok(first);
+        }
+        // one step down first (the usual case: a slightly smaller kernel suffices), then the
+        // floor, then bisection between the two
+        let second = synthesise(1)?;
+        if second.3 || last_k == 1 {
+            return Ok(second);
+        }
+        let at_floor = synthesise(last_k)?;
+        if !at_floor.3 {
+            // no radius keeps the topology: the floor loses the least (reported in `lost`)
+            return Ok(at_floor);
+        }
+        let (mut lo, mut hi, mut best) = (1usize, last_k, at_floor);
+        while hi - lo > 1 {
+            let mid = (lo + hi) / 2;
+            let r = synthesise(mid)?;
+            if r.3 {
+                hi = mid;
+                best = r;
+            } else {
+                lo = mid;
+            }
+        }
+        Ok(best)
     }
 
     /// Run every stage on `obs`.
@@ -538,42 +658,9 @@ impl Pipeline {
 
         // Geometry.
         let t = Instant::now();
-        let params = self.parameters(rows, cols);
-        let (geometry, part_rings, composition) = if segmentation.parts.len() == 1 {
-            let g = neusoga_scalespace::abstract_mask(
-                segmentation.parts[0].mask.view(),
-                &params.geometry,
-            )?;
-            let rings = vec![g.rings.clone()];
-            (
-                PartsGeometry::Separate(vec![g]),
-                rings,
-                CompositionMode::Sum,
-            )
-        } else if segmentation.partition {
-            let labels = segmentation.labels(rows, cols);
-            let pg = neusoga_scalespace::abstract_partition(labels.view(), &params.geometry)?;
-            let rings = pg.parts.clone();
-            (
-                PartsGeometry::Partition(Box::new(pg)),
-                rings,
-                CompositionMode::Sum,
-            )
-        } else {
-            let mut gs = Vec::new();
-            for p in &segmentation.parts {
-                gs.push(neusoga_scalespace::abstract_mask(
-                    p.mask.view(),
-                    &params.geometry,
-                )?);
-            }
-            let rings = gs.iter().map(|g| g.rings.clone()).collect();
-            let comp = match self.options.overlap {
-                Overlap::SmoothUnion => CompositionMode::SmoothUnion,
-                Overlap::RUnion => CompositionMode::RUnion,
-            };
-            (PartsGeometry::Separate(gs), rings, comp)
-        };
+        let mut params = self.parameters(rows, cols);
+        let (mut geometry, mut part_rings, composition) =
+            self.geometry(&segmentation, &params.geometry, rows, cols)?;
         timings.geometry = ms(t);
 
         // Symbol, with the Betti check.
@@ -619,56 +706,41 @@ impl Pipeline {
             }
         }
         let mut tried = Vec::new();
-        let mut synthesise =
-            |k: usize| -> Result<(Model, Array2<bool>, Kernel, bool), PipelineError> {
-                let radius = radii[k];
-                tried.push(radius);
-                let kernel = Kernel::from_radius(d, radius)?;
-                let model = build_model(
-                    &part_rings,
-                    &kernel,
-                    composition,
-                    cols,
-                    rows,
-                    Some(&obs.frame),
-                );
-                // {G ≥ 1/2} directly: G is evaluated only near the control polygons
-                let model_mask = model.field()?.sample_mask(&grid, LEVEL)?;
-                let ok =
-                    !self.options.betti_check || betti_numbers(model_mask.view(), conn) == target;
-                Ok((model, model_mask, kernel, ok))
-            };
-        let first = synthesise(0)?;
-        let last_k = radii.len() - 1;
-        let (model, model_mask, kernel) = if first.3 || last_k == 0 {
-            (first.0, first.1, first.2)
-        } else {
-            // one step down first (the usual case: a slightly smaller kernel suffices), then the
-            // floor, then bisection between the two
-            let second = synthesise(1)?;
-            if second.3 || last_k == 1 {
-                (second.0, second.1, second.2)
-            } else {
-                let at_floor = synthesise(last_k)?;
-                if !at_floor.3 {
-                    // no radius keeps the topology: the floor loses the least (reported in `lost`)
-                    (at_floor.0, at_floor.1, at_floor.2)
-                } else {
-                    let (mut lo, mut hi, mut best) = (1usize, last_k, at_floor);
-                    while hi - lo > 1 {
-                        let mid = (lo + hi) / 2;
-                        let r = synthesise(mid)?;
-                        if r.3 {
-                            hi = mid;
-                            best = r;
-                        } else {
-                            lo = mid;
-                        }
-                    }
-                    (best.0, best.1, best.2)
-                }
-            }
+        let search = |part_rings: &[Vec<Vec<Point2<f64>>>], target: Betti, tried: &mut Vec<f64>| {
+            self.radius_search(
+                part_rings,
+                &radii,
+                target,
+                composition,
+                &grid,
+                obs,
+                conn,
+                tried,
+            )
         };
+        let (mut model, mut model_mask, mut kernel, ok) = search(&part_rings, target, &mut tried)?;
+        // Error-bounded mode: if the fitted control polygons lost the topology at every radius
+        // down to the floor (a pinched neck or slit the Betti check cannot restore), stage G
+        // again with every ring kept as traced, whose pixel centres stay inside at R ≤ 1/2 px.
+        let mut traced_fallback = false;
+        if !ok
+            && self.options.betti_check
+            && self.options.preset == Preset::ErrorBounded
+            && self.options.geometry.is_none()
+        {
+            let t_geom = Instant::now();
+            let mut g = params.geometry;
+            g.keep_traced_area = f64::MAX;
+            let (g2, r2, _) = self.geometry(&segmentation, &g, rows, cols)?;
+            let target2 = achievable_betti(betti_obs, &g2);
+            let (m2, mask2, k2, ok2) = search(&r2, target2, &mut tried)?;
+            timings.geometry += ms(t_geom);
+            if ok2 {
+                (geometry, part_rings, model, model_mask, kernel) = (g2, r2, m2, mask2, k2);
+                params.geometry = g;
+                traced_fallback = true;
+            }
+        }
         timings.symbol = ms(t);
         let t = Instant::now();
         let field = if self.options.field {
@@ -701,6 +773,11 @@ impl Pipeline {
                 s
             }
             _ => String::new(),
+        };
+        let reason = if traced_fallback {
+            format!("{reason}; no radius kept the topology with the fitted control polygons, so every ring keeps its traced contour")
+        } else {
+            reason
         };
         let kernel_choice = KernelChoice {
             degree: kernel.degree(),

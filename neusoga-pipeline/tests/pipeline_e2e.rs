@@ -176,17 +176,46 @@ fn every_modelnet_file_in_four_views() {
     let mut hs: Vec<f64> = outcomes.iter().map(|o| o.hausdorff).collect();
     hs.sort_by(f64::total_cmp);
     eprintln!("median Hausdorff {:.3}, max {:.3}", hs[n / 2], hs[n - 1]);
-    // Measured at 256² (52 views): IoU median 0.986, min 0.938; Hausdorff median 1.70, max 10.0
-    // (plant, yz); Betti kept in 50/52 views (airplane_0001.off xz: two components 1 px apart
-    // merge; (1,1,1): a 1-px notch mouth closes into an extra hole). At 512² all 52 keep them
-    // (`neusoga batch`, docs/performance.md).
+    // Measured at 256² (52 views, error-bounded E = 1 with σ_f ≤ E/2, τ = E/8): IoU median
+    // 0.9958, min 0.962; Hausdorff median 1.16, max 5.26; Betti kept in 52/52 views (airplane
+    // yz through the traced fallback). Asserted with margin.
     for o in &outcomes {
-        assert!(o.iou > 0.75, "{}: iou {}", o.name, o.iou);
-        assert!(o.hausdorff < 15.0, "{}: hausdorff {}", o.name, o.hausdorff);
+        assert!(o.iou > 0.9, "{}: iou {}", o.name, o.iou);
+        assert!(o.hausdorff < 10.0, "{}: hausdorff {}", o.name, o.hausdorff);
     }
-    assert!(ious[n / 2] > 0.975, "median IoU {}", ious[n / 2]);
-    assert!(hs[n / 2] < 2.5, "median Hausdorff {}", hs[n / 2]);
-    assert!(kept * 100 >= n * 94, "Betti kept in only {kept}/{n} views");
+    assert!(ious[n / 2] > 0.99, "median IoU {}", ious[n / 2]);
+    assert!(hs[n / 2] < 1.6, "median Hausdorff {}", hs[n / 2]);
+    assert!(kept * 100 >= n * 98, "Betti kept in only {kept}/{n} views");
+}
+
+/// airplane_0001.off seen along x at 512²: the fitted control polygons split a one-pixel
+/// bridge at every kernel radius down to the floor; the pipeline then keeps every ring's traced
+/// contour, the topology is kept, and the report says why.
+#[test]
+fn traced_fallback_keeps_the_topology() {
+    let Some(dir) = data_dir() else {
+        eprintln!("skipping: shared data folder not found (set NEUSOGA_DATA)");
+        return;
+    };
+    let opts = ObserveOptions {
+        resolution: 512,
+        views: vec![View::Yz],
+        ..Default::default()
+    };
+    let obs = observe::load(&dir.join("modelnet40/airplane/airplane_0001.off"), &opts).unwrap();
+    let a = Pipeline::new(PipelineOptions::default())
+        .run(&obs[0])
+        .unwrap();
+    let m = a.metrics.as_ref().unwrap();
+    assert_eq!(m.betti_model, m.betti_observation);
+    assert!(
+        a.kernel.reason.contains("traced contour"),
+        "{}",
+        a.kernel.reason
+    );
+    assert_eq!(a.parameters.geometry.keep_traced_area, f64::MAX);
+    // the traced polygons reproduce the mask at the pixel centres
+    assert!(m.iou > 0.999, "iou {}", m.iou);
 }
 
 #[test]

@@ -19,6 +19,32 @@ pub enum CurveSource {
     Traced,
 }
 
+/// Keeps every point of `pts` except those exactly collinear with both neighbours (cross
+/// product 0: the polygon is the same point set, e.g. straight and 45° runs of a traced
+/// contour's mid-edge points); the end points of open curves are kept. All points are kept when
+/// fewer than three would remain.
+fn collinear_free(pts: &[Point2<f64>], closed: bool) -> Vec<bool> {
+    let n = pts.len();
+    let mut keep = vec![true; n];
+    if n < 4 {
+        return keep;
+    }
+    for i in 0..n {
+        if !closed && (i == 0 || i + 1 == n) {
+            continue;
+        }
+        let (a, b, c) = (pts[(i + n - 1) % n], pts[i], pts[(i + 1) % n]);
+        let cross = (b.x - a.x) * (c.y - b.y) - (b.y - a.y) * (c.x - b.x);
+        // collinear and going on in the same direction (not a spike turning back)
+        let dot = (b.x - a.x) * (c.x - b.x) + (b.y - a.y) * (c.y - b.y);
+        keep[i] = !(cross == 0.0 && dot > 0.0);
+    }
+    if keep.iter().filter(|&&k| k).count() < 3 {
+        return vec![true; n];
+    }
+    keep
+}
+
 /// One curve to simplify, with its candidate bases in order of preference.
 pub(crate) struct Curve {
     /// Candidates (hybrid, fine, traced), all of the same kind (closed or open).
@@ -55,7 +81,7 @@ impl Curve {
     /// Douglas–Peucker on the current base.
     fn simplify(&mut self, tolerance: f64) {
         self.keep = if self.exact {
-            vec![true; self.base().len()]
+            collinear_free(self.base(), self.closed)
         } else if self.closed {
             simplify_closed_mask(self.base(), tolerance)
         } else {
@@ -305,5 +331,40 @@ fn check_bases(curves: &mut [Curve], set: &[usize], tolerance: f64) -> bool {
             return fell_back;
         }
         fell_back = true;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::collinear_free;
+    use nalgebra::Point2;
+
+    #[test]
+    fn collinear_points_are_dropped_and_the_shape_kept() {
+        // a traced 3×2 rectangle's mid-edge points plus a 45° run: straight and diagonal runs
+        let p = |x: f64, y: f64| Point2::new(x, y);
+        let ring = [
+            p(0.0, 0.5),
+            p(0.5, 0.0),
+            p(1.5, 0.0),
+            p(2.5, 0.0),
+            p(3.0, 0.5),
+            p(3.0, 1.5),
+            p(2.5, 2.0),
+            p(1.5, 2.0),
+            p(0.5, 2.0),
+            p(0.0, 1.5),
+        ];
+        let keep = collinear_free(&ring, true);
+        assert_eq!(
+            keep,
+            [true, true, false, true, true, true, true, false, true, true]
+        );
+        // a spike that turns back is not collinear "going on"
+        let spike = [p(0.0, 0.0), p(2.0, 0.0), p(1.0, 0.0), p(1.0, 1.0)];
+        assert_eq!(collinear_free(&spike, true), [true; 4]);
+        // open curves keep their end points
+        let open = [p(0.0, 0.0), p(1.0, 0.0), p(2.0, 0.0), p(2.0, 1.0)];
+        assert_eq!(collinear_free(&open, false), [true, false, true, true]);
     }
 }
