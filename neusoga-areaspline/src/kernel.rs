@@ -31,6 +31,12 @@ pub(crate) struct Bspline1 {
     pub gl_nodes: Vec<f64>,
     /// Gauss–Legendre weights.
     pub gl_weights: Vec<f64>,
+    /// `coef` in fixed-size rows (for the degree-specialised evaluation).
+    coef_f: [[f64; MAX_DEGREE + 1]; MAX_DEGREE + 1],
+    /// `cdf` in fixed-size rows.
+    cdf_f: [[f64; MAX_DEGREE + 2]; MAX_DEGREE + 1],
+    /// `(node, weight)` pairs of the Gauss–Legendre rule.
+    pub gl_f: [(f64, f64); MAX_DEGREE + 1],
 }
 
 fn binom(n: usize, k: usize) -> i128 {
@@ -149,6 +155,14 @@ impl Bspline1 {
             mom.push(c);
         }
         let (gl_nodes, gl_weights) = gauss_legendre(d + 1);
+        let mut coef_f = [[0.0; MAX_DEGREE + 1]; MAX_DEGREE + 1];
+        let mut cdf_f = [[0.0; MAX_DEGREE + 2]; MAX_DEGREE + 1];
+        let mut gl_f = [(0.0, 0.0); MAX_DEGREE + 1];
+        for j in 0..=d {
+            coef_f[j][..=d].copy_from_slice(&coef[j]);
+            cdf_f[j][..=d + 1].copy_from_slice(&cdf[j]);
+            gl_f[j] = (gl_nodes[j], gl_weights[j]);
+        }
         Bspline1 {
             degree,
             h,
@@ -162,7 +176,35 @@ impl Bspline1 {
             mom_cum,
             gl_nodes,
             gl_weights,
+            coef_f,
+            cdf_f,
+            gl_f,
         }
+    }
+
+    /// [`Bspline1::b_in`] for a degree `D` known at compile time (`D == self.degree`): the
+    /// same arithmetic in the same order, unrolled.
+    #[inline(always)]
+    pub fn b_in_fixed<const D: usize>(&self, j: usize, s: f64) -> f64 {
+        let c = &self.coef_f[j];
+        let u = self.local(j, s);
+        let mut acc = c[D];
+        for k in (0..D).rev() {
+            acc = acc * u + c[k];
+        }
+        acc * self.inv_h
+    }
+
+    /// [`Bspline1::c_in`] for a degree `D` known at compile time (`D == self.degree`).
+    #[inline(always)]
+    pub fn c_in_fixed<const D: usize>(&self, j: usize, s: f64) -> f64 {
+        let c = &self.cdf_f[j];
+        let u = self.local(j, s);
+        let mut acc = c[D + 1];
+        for k in (0..=D).rev() {
+            acc = acc * u + c[k];
+        }
+        self.cum[j] + acc
     }
 
     /// Knot `k_j = −R + j h`.

@@ -134,6 +134,19 @@ impl RowCtx {
     /// `E = −∫_{sl}^{sr} C(x(s)) B(s) ds`, `x(s) = x(sl) + m (s − sl)`.
     #[inline]
     pub fn value(&self, k: &Bspline1, e: &Edge, alpha: f64) -> f64 {
+        match k.degree {
+            1 => self.value_in::<1>(k, e, alpha),
+            2 => self.value_in::<2>(k, e, alpha),
+            3 => self.value_in::<3>(k, e, alpha),
+            4 => self.value_in::<4>(k, e, alpha),
+            _ => self.value_in::<0>(k, e, alpha),
+        }
+    }
+
+    /// [`RowCtx::value`] with the degree `D` as a constant (`D == 0`: any degree, read from
+    /// the kernel), so that the per-node polynomial loops unroll.
+    #[inline(always)]
+    fn value_in<const D: usize>(&self, k: &Bspline1, e: &Edge, alpha: f64) -> f64 {
         let r = k.radius;
         let (xl, xr) = self.xs(e, alpha);
         let (xmin, xmax) = if xl <= xr { (xl, xr) } else { (xr, xl) };
@@ -162,7 +175,7 @@ impl RowCtx {
             return closed;
         }
         // Breakpoints: interior y knots and interior x-knot crossings inside (lo, hi).
-        let d = k.degree;
+        let d = if D == 0 { k.degree } else { D };
         let mut bp = [0.0f64; 2 * MAX_DEGREE + 4];
         let mut n = 0;
         bp[n] = lo;
@@ -205,10 +218,18 @@ impl RowCtx {
             let jy = k.piece(mid);
             let jx = k.piece(xl + m * (mid - sl));
             let mut acc = 0.0;
-            for (xi, wi) in k.gl_nodes.iter().zip(&k.gl_weights) {
-                let s = mid + half * xi;
-                let x = xl + m * (s - sl);
-                acc += wi * k.c_in(jx, x) * k.b_in(jy, s);
+            if D == 0 {
+                for (xi, wi) in k.gl_nodes.iter().zip(&k.gl_weights) {
+                    let s = mid + half * xi;
+                    let x = xl + m * (s - sl);
+                    acc += wi * k.c_in(jx, x) * k.b_in(jy, s);
+                }
+            } else {
+                for &(xi, wi) in &k.gl_f[..=D] {
+                    let s = mid + half * xi;
+                    let x = xl + m * (s - sl);
+                    acc += wi * k.c_in_fixed::<D>(jx, x) * k.b_in_fixed::<D>(jy, s);
+                }
             }
             total += half * acc;
         }
@@ -1307,4 +1328,41 @@ pub fn sample_field<F: Field + Sync + ?Sized>(
         cols,
         rows,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The degree-specialised edge evaluation is the dynamic one, bit for bit.
+    #[test]
+    fn specialised_degrees_equal_the_generic_evaluation() {
+        for d in 1..=4usize {
+            for h in [0.3, 0.5, 1.0, 1.7] {
+                let k = Bspline1::new(d, h);
+                let r = k.radius;
+                for (a, b) in [
+                    ([0.0, 0.0], [3.0, 2.0]),
+                    ([1.0, -1.0], [0.2, 4.0]),
+                    ([0.0, 0.0], [0.0, 5.0]),
+                    ([2.0, 0.0], [-7.0, 0.5]),
+                ] {
+                    let e = merge_edges(vec![(a, b, 1)]).remove(0);
+                    for i in 0..40 {
+                        let beta = -r + (e.e2 + 2.0 * r) * (i as f64 + 0.37) / 40.0;
+                        let Some(ctx) = RowCtx::new(&k, &e, beta) else {
+                            continue;
+                        };
+                        for j in 0..40 {
+                            let alpha =
+                                -2.0 * r - 8.0 + (12.0 + 4.0 * r) * (j as f64 + 0.21) / 40.0;
+                            let fast = ctx.value(&k, &e, alpha);
+                            let slow = ctx.value_in::<0>(&k, &e, alpha);
+                            assert_eq!(fast.to_bits(), slow.to_bits(), "d={d} h={h}");
+                        }
+                    }
+                }
+            }
+        }
+    }
 }
