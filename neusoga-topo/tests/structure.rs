@@ -29,9 +29,26 @@ fn is_local_max(d: ArrayView2<f32>, p: [usize; 2]) -> bool {
     true
 }
 
+/// The brute-force EDT with the pixels just outside the image as background.
+fn brute_edt_outside(m: &Array2<bool>) -> Array2<f32> {
+    let (rows, cols) = m.dim();
+    let mut padded = Array2::from_elem((rows + 2, cols + 2), false);
+    padded.slice_mut(ndarray::s![1..=rows, 1..=cols]).assign(m);
+    brute_edt(&padded)
+        .slice(ndarray::s![1..=rows, 1..=cols])
+        .to_owned()
+}
+
 fn check_invariants(m: &Array2<bool>, opts: &TopologyOptions) -> Result<Topology, TestCaseError> {
     let d = brute_edt(m);
     let t = extract_with(m.view(), d.view(), opts).unwrap();
+    // a mask without background has an infinite EDT: its cores are measured to the outside of
+    // the image (crate documentation)
+    let d = if d.iter().any(|v| v.is_infinite()) {
+        brute_edt_outside(m)
+    } else {
+        d
+    };
     let lab = neusoga_topo::label(m.view(), opts.connectivity);
     for c in &t.cores {
         prop_assert!(m[[c.pixel[0], c.pixel[1]]]);
@@ -134,6 +151,23 @@ fn signature(t: &Topology) -> Vec<(u64, usize)> {
         .collect();
     s.sort_unstable();
     s
+}
+
+/// Found by `cores_and_voids_invariants`: a mask with no background pixel at all.
+#[test]
+fn invariants_without_background() {
+    let m = Array2::from_elem((10, 10), true);
+    for connectivity in [Connectivity::Four, Connectivity::Eight] {
+        let opts = TopologyOptions {
+            connectivity,
+            min_core_distance: 0.0,
+            core_threshold: 0.0,
+            suppress_inside_discs: false,
+            ..TopologyOptions::default()
+        };
+        let t = check_invariants(&m, &opts).unwrap();
+        assert!(t.cores.iter().all(|c| c.radius == 5.0), "{:?}", t.cores);
+    }
 }
 
 proptest! {
