@@ -31,8 +31,11 @@
 //! polygons) are compared with the observation's. If they differ, the candidates
 //! R₀·[`PipelineOptions::radius_step`]^k down to [`PipelineOptions::min_radius`] are searched
 //! for the first (largest) radius that keeps them: R₁ next, then the floor, then bisection over
-//! k between them; if even the floor loses features it is kept and the losses are reported. The report says
-//! which radii were tried, which was chosen and why.
+//! k between them. In the error-bounded mode, if even the floor loses features, stage G is
+//! rerun with every ring keeping its traced contour (exactly collinear points removed: the
+//! same polygon, whose pixel centres stay inside at R ≤ 1/2 px) and the search repeated;
+//! otherwise (or if that fails too) the floor is kept and the losses are reported. The report
+//! says which radii were tried, which was chosen and why.
 //!
 //! # Composition of parts
 //!
