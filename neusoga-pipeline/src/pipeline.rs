@@ -726,6 +726,7 @@ impl Pipeline {
         // down to the floor (a pinched neck or slit the Betti check cannot restore), stage G
         // again with every ring kept as traced, whose pixel centres stay inside at R ≤ 1/2 px.
         let mut traced_fallback = false;
+        let mut extra_geometry = 0.0;
         if !ok
             && self.options.betti_check
             && self.options.preset == Preset::ErrorBounded
@@ -735,16 +736,18 @@ impl Pipeline {
             let mut g = params.geometry;
             g.keep_traced_area = f64::MAX;
             let (g2, r2, _) = self.geometry(&segmentation, &g, rows, cols)?;
+            extra_geometry = ms(t_geom);
             let target2 = achievable_betti(betti_obs, &g2);
             let (m2, mask2, k2, ok2) = search(&r2, target2, &mut tried)?;
-            timings.geometry += ms(t_geom);
             if ok2 {
                 (geometry, part_rings, model, model_mask, kernel) = (g2, r2, m2, mask2, k2);
                 params.geometry = g;
                 traced_fallback = true;
             }
         }
-        timings.symbol = ms(t);
+        // the fallback's stage G counts as geometry, its syntheses as symbol
+        timings.geometry += extra_geometry;
+        timings.symbol = ms(t) - extra_geometry;
         let t = Instant::now();
         let field = if self.options.field {
             compose_raster(&model, &grid)?
