@@ -73,24 +73,38 @@ pub fn local_maxima(values: ArrayView2<f32>, min_value: f32) -> Vec<Peak> {
     if rows > 1 {
         hmax3(row(1), &mut hd);
     }
+    const BLOCK: usize = 16;
     for r in 0..rows {
         let cur = row(r);
-        let it = cur.iter().zip(&hc).zip(hu.iter().zip(&hd)).enumerate();
-        for (c, ((&v, &h), (&u, &d))) in it {
-            // Most pixels fail the first test (not a maximum of their row triple). The tests are
-            // false for NaN; f32::max ignores NaN neighbours.
-            let keep = v >= h && v > 0.0 && v >= thr && v >= u && v >= d;
-            if !keep {
+        for c0 in (0..cols).step_by(BLOCK) {
+            let c1 = (c0 + BLOCK).min(cols);
+            // Most blocks hold no candidate: one branch-free test per block (it vectorises).
+            // The tests are false for NaN; f32::max ignores NaN neighbours.
+            let block = cur[c0..c1]
+                .iter()
+                .zip(&hc[c0..c1])
+                .zip(hu[c0..c1].iter().zip(&hd[c0..c1]));
+            let any = block.fold(0u32, |a, ((&v, &h), (&u, &d))| {
+                a | ((v >= h) & (v >= u) & (v >= d) & (v > 0.0) & (v >= thr)) as u32
+            });
+            if any == 0 {
                 continue;
             }
-            if has_equal_neighbour(data, rows, cols, r, c, v) {
-                flat.push(r * cols + c);
-            } else {
-                peaks.push(Peak {
-                    pixel: [r, c],
-                    value: v,
-                    plateau: 1,
-                });
+            for c in c0..c1 {
+                let (v, h, u, d) = (cur[c], hc[c], hu[c], hd[c]);
+                let keep = v >= h && v > 0.0 && v >= thr && v >= u && v >= d;
+                if !keep {
+                    continue;
+                }
+                if has_equal_neighbour(data, rows, cols, r, c, v) {
+                    flat.push(r * cols + c);
+                } else {
+                    peaks.push(Peak {
+                        pixel: [r, c],
+                        value: v,
+                        plateau: 1,
+                    });
+                }
             }
         }
         std::mem::swap(&mut hu, &mut hc);
@@ -108,18 +122,20 @@ pub fn local_maxima(values: ArrayView2<f32>, min_value: f32) -> Vec<Peak> {
     peaks
 }
 
-/// `out[c] = max(row[c-1], row[c], row[c+1])` (existing neighbours only).
+/// `out[c] = max(row[c-1], row[c], row[c+1])` (existing neighbours only, NaN ignored: a
+/// window of NaN only gives −∞, so that NaN never blocks a maximum).
 fn hmax3(row: &[f32], out: &mut [f32]) {
     let n = row.len();
+    let f = |x: f32| if x.is_nan() { f32::NEG_INFINITY } else { x };
     if n == 1 {
-        out[0] = row[0];
+        out[0] = f(row[0]);
         return;
     }
-    out[0] = row[0].max(row[1]);
+    out[0] = f(row[0]).max(f(row[1]));
     for (o, w) in out[1..n - 1].iter_mut().zip(row.windows(3)) {
-        *o = w[0].max(w[1]).max(w[2]);
+        *o = f(w[0]).max(f(w[1])).max(f(w[2]));
     }
-    out[n - 1] = row[n - 2].max(row[n - 1]);
+    out[n - 1] = f(row[n - 2]).max(f(row[n - 1]));
 }
 
 /// Whether an 8-neighbour of `(r, c)` equals `v`.
@@ -329,4 +345,79 @@ pub(crate) fn select_cores(
             .then(a.pixel[1].cmp(&b.pixel[1]))
     });
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ndarray::Array2;
+    use proptest::prelude::*;
+
+    /// Local maxima by definition: flood every pixel's plateau.
+    fn brute(d: &Array2<f32>, thr: f32) -> Vec<(usize, usize, u32, usize)> {
+        let (rows, cols) = d.dim();
+        let data = d.as_slice().unwrap();
+        let mut out = Vec::new();
+        let mut done = vec![false; rows * cols];
+        for start in 0..rows * cols {
+            let v = data[start];
+            if done[start] || v.is_nan() || !(v > 0.0 && v >= thr) {
+                continue;
+            }
+            let (mut members, mut stack, mut is_max) = (vec![], vec![start], true);
+            done[start] = true;
+            while let Some(i) = stack.pop() {
+                members.push(i);
+                let (r, c) = ((i / cols) as isize, (i % cols) as isize);
+                for dr in -1..=1isize {
+                    for dc in -1..=1isize {
+                        let (rr, cc) = (r + dr, c + dc);
+                        if rr < 0 || cc < 0 || rr >= rows as isize || cc >= cols as isize {
+                            continue;
+                        }
+                        let j = rr as usize * cols + cc as usize;
+                        if data[j] > v {
+                            is_max = false;
+                        } else if data[j] == v && !done[j] {
+                            done[j] = true;
+                            stack.push(j);
+                        }
+                    }
+                }
+            }
+            if is_max {
+                let mut one = Vec::new();
+                resolve_plateaus(data, rows, cols, &[members[0]], &mut one);
+                let p = one[0];
+                out.push((p.pixel[0], p.pixel[1], v.to_bits(), members.len()));
+            }
+        }
+        out.sort_unstable();
+        out
+    }
+
+    proptest! {
+        /// The blocked scan finds exactly the plateaus the definition gives (values from a small
+        /// set, so that plateaus and ties are common; widths across several 16-pixel blocks).
+        #[test]
+        fn local_maxima_match_the_definition(
+            rows in 1usize..12, cols in 1usize..70, seed in any::<u64>(), levels in 1u32..6,
+            thr in 0.0f32..3.0, nan in any::<bool>(),
+        ) {
+            let mut st = seed | 1;
+            let d = Array2::from_shape_fn((rows, cols), |_| {
+                st ^= st << 13;
+                st ^= st >> 7;
+                st ^= st << 17;
+                let k = (st >> 40) as u32 % (levels + 1);
+                if nan && k == levels { f32::NAN } else { k as f32 }
+            });
+            let mut got: Vec<_> = local_maxima(d.view(), thr)
+                .iter()
+                .map(|p| (p.pixel[0], p.pixel[1], p.value.to_bits(), p.plateau))
+                .collect();
+            got.sort_unstable();
+            prop_assert_eq!(got, brute(&d, thr));
+        }
+    }
 }

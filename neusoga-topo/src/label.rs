@@ -190,6 +190,21 @@ fn union(parent: &mut [u32], a: u32, b: u32) -> u32 {
     }
 }
 
+/// The first index at or after `e` whose value differs from `v` (`row.len()` if none): whole
+/// 16-pixel blocks are compared at once.
+#[inline]
+fn run_end(row: &[bool], mut e: usize, v: bool) -> usize {
+    const W: usize = 16;
+    let block = [v; W];
+    while e + W <= row.len() && row[e..e + W] == block {
+        e += W;
+    }
+    while e < row.len() && row[e] == v {
+        e += 1;
+    }
+    e
+}
+
 /// One raster scan over runs: provisional labels for foreground runs (connectivity `conn`) and
 /// background runs (the dual connectivity), with per-label statistics. Rows alternate runs of
 /// `true` and `false`; a run's value is known from the row's first value and its parity.
@@ -212,10 +227,7 @@ fn scan(mask: ArrayView2<bool>, conn: Connectivity) -> Scan {
         let mut c = 0;
         while c < cols {
             let v = row[c];
-            let mut e = c + 1;
-            while e < cols && row[e] == v {
-                e += 1;
-            }
+            let e = run_end(row, c + 1, v);
             runs.push(Run {
                 start: c as u32,
                 end: e as u32,
@@ -403,6 +415,125 @@ fn resolve(scan: &mut Scan) -> Resolved {
     }
 }
 
+/// What a run of a resolved labelling belongs to: `0` exterior background, `k + 1` component
+/// `k`, `HOLE | (j + 1)` hole `j`.
+pub(crate) const HOLE: u32 = 1 << 31;
+
+/// A labelling kept as runs (no label images): what the topology stage needs, at the cost of
+/// one scan.
+pub(crate) struct RunLabels {
+    rows: usize,
+    cols: usize,
+    /// Runs row by row; `label` holds the run's code (see [`HOLE`]).
+    runs: Vec<Run>,
+    row_start: Vec<usize>,
+    pub(crate) components: Vec<Component>,
+    pub(crate) holes: Vec<Hole>,
+}
+
+impl RunLabels {
+    /// Labels `mask` under `conn`.
+    pub(crate) fn new(mask: ArrayView2<bool>, conn: Connectivity) -> Self {
+        let mut s = scan(mask, conn);
+        let res = resolve(&mut s);
+        let mut runs = s.runs;
+        for run in &mut runs {
+            let l = run.label as usize;
+            let k = res.index[l];
+            run.label = if k == NONE {
+                0
+            } else if s.stats[s.parent[l] as usize].fg {
+                k + 1
+            } else {
+                HOLE | (k + 1)
+            };
+        }
+        Self {
+            rows: s.rows,
+            cols: s.cols,
+            runs,
+            row_start: s.row_start,
+            components: res.components,
+            holes: res.holes,
+        }
+    }
+
+    fn row(&self, r: usize) -> &[Run] {
+        &self.runs[self.row_start[r]..self.row_start[r + 1]]
+    }
+
+    /// The code of pixel `(r, c)`.
+    pub(crate) fn code_at(&self, r: usize, c: usize) -> u32 {
+        if r >= self.rows || c >= self.cols {
+            return 0;
+        }
+        let row = self.row(r);
+        let i = row.partition_point(|run| run.end as usize <= c);
+        row.get(i).map_or(0, |run| run.label)
+    }
+
+    /// Calls `f(r, c)` for every pixel with code `code` in rows `r0..=r1`, in raster order.
+    pub(crate) fn for_each_pixel(
+        &self,
+        code: u32,
+        r0: usize,
+        r1: usize,
+        mut f: impl FnMut(usize, usize),
+    ) {
+        for r in r0..=r1.min(self.rows.saturating_sub(1)) {
+            for run in self.row(r) {
+                if run.label == code {
+                    for c in run.start as usize..run.end as usize {
+                        f(r, c);
+                    }
+                }
+            }
+        }
+    }
+
+    /// `true` exactly on the pixels of holes.
+    pub(crate) fn hole_mask(&self) -> Array2<bool> {
+        let mut m = Array2::from_elem((self.rows, self.cols), false);
+        if let Some(d) = m.as_slice_mut() {
+            for r in 0..self.rows {
+                let base = r * self.cols;
+                for run in self.row(r) {
+                    if run.label & HOLE != 0 {
+                        d[base + run.start as usize..base + run.end as usize].fill(true);
+                    }
+                }
+            }
+        }
+        m
+    }
+
+    /// The label images.
+    pub(crate) fn into_labelling(self) -> Labelling {
+        let (rows, cols) = (self.rows, self.cols);
+        let mut labels = Array2::<u32>::zeros((rows, cols));
+        let mut hole_labels = Array2::<u32>::zeros((rows, cols));
+        if let (Some(lab), Some(hl)) = (labels.as_slice_mut(), hole_labels.as_slice_mut()) {
+            for r in 0..rows {
+                let base = r * cols;
+                for run in self.row(r) {
+                    let range = base + run.start as usize..base + run.end as usize;
+                    if run.label & HOLE != 0 {
+                        hl[range].fill(run.label & !HOLE);
+                    } else if run.label != 0 {
+                        lab[range].fill(run.label);
+                    }
+                }
+            }
+        }
+        Labelling {
+            labels,
+            hole_labels,
+            components: self.components,
+            holes: self.holes,
+        }
+    }
+}
+
 /// Components of the foreground (connectivity `conn`) and holes (dual connectivity), with label
 /// images, in one raster scan plus one relabelling sweep.
 ///
@@ -420,35 +551,7 @@ fn resolve(scan: &mut Scan) -> Resolved {
 /// assert_eq!(l.hole_labels[[1, 1]], 1);
 /// ```
 pub fn label(mask: ArrayView2<bool>, conn: Connectivity) -> Labelling {
-    let mut s = scan(mask, conn);
-    let res = resolve(&mut s);
-    let (rows, cols) = (s.rows, s.cols);
-    let mut labels = Array2::<u32>::zeros((rows, cols));
-    let mut hole_labels = Array2::<u32>::zeros((rows, cols));
-    if let (Some(lab), Some(hl)) = (labels.as_slice_mut(), hole_labels.as_slice_mut()) {
-        for r in 0..rows {
-            let base = r * cols;
-            for run in &s.runs[s.row_start[r]..s.row_start[r + 1]] {
-                let k = res.index[run.label as usize];
-                if k == NONE {
-                    continue;
-                }
-                let root = s.parent[run.label as usize] as usize;
-                let range = base + run.start as usize..base + run.end as usize;
-                if s.stats[root].fg {
-                    lab[range].fill(k + 1);
-                } else {
-                    hl[range].fill(k + 1);
-                }
-            }
-        }
-    }
-    Labelling {
-        labels,
-        hole_labels,
-        components: res.components,
-        holes: res.holes,
-    }
+    RunLabels::new(mask, conn).into_labelling()
 }
 
 /// Betti numbers `b0` (foreground components under `conn`) and `b1` (holes: background
@@ -517,5 +620,62 @@ pub fn euler_number(mask: ArrayView2<bool>, conn: Connectivity) -> i64 {
     match conn {
         Connectivity::Eight => (n1 - n3 - 2 * nd) / 4,
         Connectivity::Four => (n1 - n3 + 2 * nd) / 4,
+    }
+}
+
+/// Pixel membership of a labelling, as the cores and voids need it (label images or runs).
+pub(crate) trait Members {
+    /// The component of pixel `(r, c)`, if it is foreground.
+    fn component_at(&self, r: usize, c: usize) -> Option<usize>;
+    /// Calls `f(r, c)` for the pixels of `comp`, in raster order.
+    fn component_pixels(&self, comp: &Component, f: &mut dyn FnMut(usize, usize));
+    /// Calls `f(r, c)` for the pixels of `hole`, in raster order.
+    fn hole_pixels(&self, hole: &Hole, f: &mut dyn FnMut(usize, usize));
+    /// `true` exactly on the pixels of holes.
+    fn hole_mask(&self) -> Array2<bool>;
+}
+
+/// Calls `f(r, c)` for the pixels of `bbox` where `image` holds `id`, in raster order.
+fn pixels_with(image: &Array2<u32>, bbox: &BoundingBox, id: u32, f: &mut dyn FnMut(usize, usize)) {
+    for r in bbox.row_min..=bbox.row_max {
+        for c in bbox.col_min..=bbox.col_max {
+            if image[[r, c]] == id {
+                f(r, c);
+            }
+        }
+    }
+}
+
+impl Members for Labelling {
+    fn component_at(&self, r: usize, c: usize) -> Option<usize> {
+        let k = self.labels.get((r, c)).copied().unwrap_or(0);
+        (k > 0).then(|| k as usize - 1)
+    }
+    fn component_pixels(&self, comp: &Component, f: &mut dyn FnMut(usize, usize)) {
+        pixels_with(&self.labels, &comp.bbox, comp.id as u32 + 1, f);
+    }
+    fn hole_pixels(&self, hole: &Hole, f: &mut dyn FnMut(usize, usize)) {
+        pixels_with(&self.hole_labels, &hole.bbox, hole.id as u32 + 1, f);
+    }
+    fn hole_mask(&self) -> Array2<bool> {
+        self.hole_labels.mapv(|h| h != 0)
+    }
+}
+
+impl Members for RunLabels {
+    fn component_at(&self, r: usize, c: usize) -> Option<usize> {
+        let code = self.code_at(r, c);
+        (code != 0 && code & HOLE == 0).then(|| code as usize - 1)
+    }
+    fn component_pixels(&self, comp: &Component, f: &mut dyn FnMut(usize, usize)) {
+        let b = &comp.bbox;
+        self.for_each_pixel(comp.id as u32 + 1, b.row_min, b.row_max, f);
+    }
+    fn hole_pixels(&self, hole: &Hole, f: &mut dyn FnMut(usize, usize)) {
+        let b = &hole.bbox;
+        self.for_each_pixel(HOLE | (hole.id as u32 + 1), b.row_min, b.row_max, f);
+    }
+    fn hole_mask(&self) -> Array2<bool> {
+        RunLabels::hole_mask(self)
     }
 }

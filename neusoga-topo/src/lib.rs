@@ -59,6 +59,7 @@ pub use cores::{local_maxima, pixel_center, Core, Peak};
 pub use label::{
     betti_numbers, euler_number, label, Betti, BoundingBox, Component, Hole, Labelling,
 };
+use label::{Members, RunLabels};
 pub use medial::{medial_axis, MedialAxis, MedialEdge, MedialNode, MedialNodeKind, MedialOptions};
 pub use voids::Void;
 
@@ -272,7 +273,7 @@ pub fn cores(
     options.validate()?;
     check_shapes(mask, edt)?;
     let lab = label(mask, options.connectivity);
-    let cores = cores_with(mask, edt, &lab, options);
+    let cores = cores_with(mask, edt, &lab.components, &lab, options);
     Ok((cores, lab))
 }
 
@@ -296,7 +297,13 @@ pub fn cores_with_labels(
             edt_cols,
         });
     }
-    Ok(cores_with(mask, edt, labelling, options))
+    Ok(cores_with(
+        mask,
+        edt,
+        &labelling.components,
+        labelling,
+        options,
+    ))
 }
 
 fn check_shapes(mask: ArrayView2<bool>, edt: ArrayView2<f32>) -> Result<(), TopoError> {
@@ -317,10 +324,11 @@ fn check_shapes(mask: ArrayView2<bool>, edt: ArrayView2<f32>) -> Result<(), Topo
 fn cores_with(
     mask: ArrayView2<bool>,
     edt: ArrayView2<f32>,
-    lab: &Labelling,
+    components: &[Component],
+    lab: &dyn Members,
     options: &TopologyOptions,
 ) -> Vec<Core> {
-    if lab.components.is_empty() {
+    if components.is_empty() {
         return Vec::new();
     }
     // The largest radius is itself a local maximum: find all maxima once (no pre-pass for the
@@ -345,30 +353,25 @@ fn cores_with(
             peaks = local_maxima(edt, 0.0);
         }
     }
-    let component_of = |p: [usize; 2]| {
-        let k = lab.labels[[p[0], p[1]]];
-        (k > 0).then(|| k as usize - 1)
-    };
+    let component_of = |p: [usize; 2]| lab.component_at(p[0], p[1]);
     let params = cores::CoreParams {
         min_distance: options.min_core_distance,
         threshold: options.core_threshold,
         suppress_inside: options.suppress_inside_discs,
     };
-    let mut out = cores::select_cores(&peaks, lab.components.len(), component_of, params);
+    let mut out = cores::select_cores(&peaks, components.len(), component_of, params);
     // Components with no maximum above the threshold keep their deepest point.
-    let mut has = vec![false; lab.components.len()];
+    let mut has = vec![false; components.len()];
     for c in &out {
         has[c.component] = true;
     }
     let mut added = false;
-    for comp in &lab.components {
+    for comp in components {
         if has[comp.id] {
             continue;
         }
-        let id = comp.id as u32 + 1;
         if let Some((pixel, v)) = voids::deepest(
-            &comp.bbox,
-            |r, c| lab.labels[[r, c]] == id,
+            |f| lab.component_pixels(comp, f),
             |r, c| {
                 let v = edt[[r, c]];
                 if v.is_nan() {
@@ -407,24 +410,28 @@ pub fn extract_with(
 ) -> Result<Topology, TopoError> {
     options.validate()?;
     check_shapes(mask, edt)?;
-    let lab = label(mask, options.connectivity);
+    // runs, not label images: the cores and voids look up only a few pixels and a few sets
+    let lab = RunLabels::new(mask, options.connectivity);
     // cores and voids depend only on the labelling: concurrently with `parallel`
     #[cfg(feature = "parallel")]
     let (cores, voids) = rayon::join(
-        || cores_with(mask, edt, &lab, options),
-        || voids::voids(mask, &lab),
+        || cores_with(mask, edt, &lab.components, &lab, options),
+        || voids::voids(mask, &lab.holes, &lab),
     );
     #[cfg(not(feature = "parallel"))]
     let (cores, voids) = (
-        cores_with(mask, edt, &lab, options),
-        voids::voids(mask, &lab),
+        cores_with(mask, edt, &lab.components, &lab, options),
+        voids::voids(mask, &lab.holes, &lab),
     );
     let medial_axis = if options.medial_axis {
         Some(medial_axis(mask, edt, &options.medial)?)
     } else {
         None
     };
-    let betti = lab.betti();
+    let betti = Betti {
+        b0: lab.components.len(),
+        b1: lab.holes.len(),
+    };
     let (rows, cols) = mask.dim();
     Ok(Topology {
         width: cols,
@@ -438,4 +445,80 @@ pub fn extract_with(
         voids,
         medial_axis,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ndarray::Array2;
+    use proptest::prelude::*;
+
+    fn random_mask(rows: usize, cols: usize, density: f64, seed: u64) -> Array2<bool> {
+        let mut st = seed | 1;
+        Array2::from_shape_fn((rows, cols), |_| {
+            st ^= st << 13;
+            st ^= st >> 7;
+            st ^= st << 17;
+            ((st >> 11) as f64 / (1u64 << 53) as f64) < density
+        })
+    }
+
+    proptest! {
+        /// The run labelling answers every membership question as the label images do, so
+        /// `extract_with` (runs) finds the cores and voids the image-based path finds.
+        #[test]
+        fn runs_agree_with_label_images(
+            rows in 1usize..48, cols in 1usize..80, density in 0.0f64..1.0, seed in any::<u64>(),
+            eight in any::<bool>(),
+        ) {
+            let mask = random_mask(rows, cols, density, seed);
+            let conn = if eight { Connectivity::Eight } else { Connectivity::Four };
+            let runs = RunLabels::new(mask.view(), conn);
+            let images = label(mask.view(), conn);
+            prop_assert_eq!(&runs.components, &images.components);
+            prop_assert_eq!(&runs.holes, &images.holes);
+            for r in 0..rows {
+                for c in 0..cols {
+                    prop_assert_eq!(runs.component_at(r, c), images.component_at(r, c));
+                }
+            }
+            let pixels = |m: &dyn Members, comp: Option<&Component>, hole: Option<&Hole>| {
+                let mut v = Vec::new();
+                if let Some(k) = comp {
+                    m.component_pixels(k, &mut |r, c| v.push((r, c)));
+                }
+                if let Some(h) = hole {
+                    m.hole_pixels(h, &mut |r, c| v.push((r, c)));
+                }
+                v
+            };
+            for k in &images.components {
+                prop_assert_eq!(pixels(&runs, Some(k), None), pixels(&images, Some(k), None));
+            }
+            for h in &images.holes {
+                prop_assert_eq!(pixels(&runs, None, Some(h)), pixels(&images, None, Some(h)));
+            }
+            prop_assert_eq!(Members::hole_mask(&runs), images.hole_mask());
+            let options = TopologyOptions {
+                connectivity: conn,
+                ..TopologyOptions::default()
+            };
+            let edt = neusoga_edt::distance_transform(mask.view());
+            let topo = extract_with(mask.view(), edt.view(), &options).unwrap();
+            prop_assert_eq!(
+                &topo.cores,
+                &cores_with_labels(mask.view(), edt.view(), &images, &options).unwrap()
+            );
+            prop_assert_eq!(&topo.voids, &voids::voids(mask.view(), &images.holes, &images));
+        }
+    }
+
+    #[test]
+    fn run_lookup_outside_the_mask_is_background() {
+        let mask = Array2::from_elem((3, 40), true);
+        let runs = RunLabels::new(mask.view(), Connectivity::Eight);
+        assert_eq!(runs.component_at(1, 39), Some(0));
+        assert_eq!(runs.component_at(1, 40), None);
+        assert_eq!(runs.component_at(3, 0), None);
+    }
 }

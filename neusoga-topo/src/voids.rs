@@ -4,7 +4,7 @@ use ndarray::{s, Array2, ArrayView2};
 use serde::{Deserialize, Serialize};
 
 use crate::cores::pixel_center;
-use crate::label::{BoundingBox, Labelling};
+use crate::label::{BoundingBox, Hole, Members};
 
 /// The deepest point of a hole: the centre of the largest disc inside the hole.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -21,30 +21,24 @@ pub struct Void {
     pub component: usize,
 }
 
-/// Among the pixels of `bbox` where `member` holds, the one maximising `value`; ties go to the
-/// tied pixel closest to the centroid of the tied pixels, then to the raster-first one.
+/// Among the pixels `visit` reports (in raster order), the one maximising `value`; ties go to
+/// the tied pixel closest to the centroid of the tied pixels, then to the raster-first one.
 pub(crate) fn deepest(
-    bbox: &BoundingBox,
-    member: impl Fn(usize, usize) -> bool,
+    visit: impl FnOnce(&mut dyn FnMut(usize, usize)),
     value: impl Fn(usize, usize) -> f32,
 ) -> Option<([usize; 2], f32)> {
     let mut best = f32::NEG_INFINITY;
     let mut ties: Vec<[usize; 2]> = Vec::new();
-    for r in bbox.row_min..=bbox.row_max {
-        for c in bbox.col_min..=bbox.col_max {
-            if !member(r, c) {
-                continue;
-            }
-            let v = value(r, c);
-            if v > best {
-                best = v;
-                ties.clear();
-                ties.push([r, c]);
-            } else if v == best {
-                ties.push([r, c]);
-            }
+    visit(&mut |r, c| {
+        let v = value(r, c);
+        if v > best {
+            best = v;
+            ties.clear();
+            ties.push([r, c]);
+        } else if v == best {
+            ties.push([r, c]);
         }
-    }
+    });
     central(&ties).map(|p| (p, best))
 }
 
@@ -73,8 +67,8 @@ pub(crate) fn central(set: &[[usize; 2]]) -> Option<[usize; 2]> {
 /// bounding box grown by one pixel (the nearest foreground pixel of a hole pixel always lies in
 /// it), or once on the whole image (of the hole pixels) when the boxes together are larger than
 /// the image.
-pub(crate) fn voids(mask: ArrayView2<bool>, lab: &Labelling) -> Vec<Void> {
-    if lab.holes.is_empty() {
+pub(crate) fn voids(mask: ArrayView2<bool>, holes: &[Hole], lab: &dyn Members) -> Vec<Void> {
+    if holes.is_empty() {
         return Vec::new();
     }
     let (rows, cols) = mask.dim();
@@ -84,8 +78,7 @@ pub(crate) fn voids(mask: ArrayView2<bool>, lab: &Labelling) -> Vec<Void> {
         row_max: (b.row_max + 1).min(rows - 1),
         col_max: (b.col_max + 1).min(cols - 1),
     };
-    let total: usize = lab
-        .holes
+    let total: usize = holes
         .iter()
         .map(|h| {
             let g = grown(&h.bbox);
@@ -97,24 +90,22 @@ pub(crate) fn voids(mask: ArrayView2<bool>, lab: &Labelling) -> Vec<Void> {
         // a zero, which changes no hole pixel's distance (the lattice points of a disc around a
         // hole pixel that contains no foreground pixel are 4-connected background, so they lie
         // in that hole), and it keeps the transform's runs short.
-        let holes = lab.hole_labels.mapv(|h| h != 0);
-        Some(neusoga_edt::distance_transform(holes.view()))
+        Some(neusoga_edt::distance_transform(lab.hole_mask().view()))
     } else {
         None
     };
-    let mut out = Vec::with_capacity(lab.holes.len());
-    for h in &lab.holes {
+    let mut out = Vec::with_capacity(holes.len());
+    for h in holes {
         let g = grown(&h.bbox);
-        let id = h.id as u32 + 1;
-        let member = |r: usize, c: usize| lab.hole_labels[[r, c]] == id;
+        let member = |f: &mut dyn FnMut(usize, usize)| lab.hole_pixels(h, f);
         let found = match &whole {
-            Some(d) => deepest(&h.bbox, member, |r, c| d[[r, c]]),
+            Some(d) => deepest(member, |r, c| d[[r, c]]),
             None => {
                 let crop = mask
                     .slice(s![g.row_min..=g.row_max, g.col_min..=g.col_max])
                     .mapv(|v| !v);
                 let d = neusoga_edt::distance_transform(crop.view());
-                deepest(&h.bbox, member, |r, c| d[[r - g.row_min, c - g.col_min]])
+                deepest(member, |r, c| d[[r - g.row_min, c - g.col_min]])
             }
         };
         if let Some((pixel, radius)) = found {
