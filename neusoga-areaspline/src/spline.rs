@@ -887,7 +887,8 @@ impl AreaSpline {
         let mut groups: Vec<(usize, f64)> = Vec::new();
         let mut spans: Vec<(usize, i32)> = Vec::new();
         let mut local_sq: Vec<(usize, usize, u32)> = Vec::new();
-        let mut local_ents: Vec<(u32, RowCtx, usize, usize)> = Vec::new();
+        let mut active: Vec<(u32, RowCtx, usize, usize)> = Vec::new();
+        let mut todo: Vec<usize> = Vec::new();
         let mut evaluations = 0usize;
         for (i, orow) in out.chunks_exact_mut(cols).enumerate() {
             let row = r0 + i;
@@ -900,14 +901,8 @@ impl AreaSpline {
             }
             for &ei in &band_edges {
                 let e = &self.edges[ei as usize];
-                if e.e2 > 0.0 {
-                    if y >= e.a[1] && y < e.b[1] {
-                        cross.push((e.a[0] + e.m * (y - e.a[1]), e.w as i32));
-                    }
-                    if let Some(ctx) = RowCtx::new(k, e, y - e.a[1]) {
-                        let (c_lo, c_far) = row_columns(k, e, grid, &ctx);
-                        ents.push((ei, ctx, c_lo, c_far));
-                    }
+                if e.e2 > 0.0 && y >= e.a[1] && y < e.b[1] {
+                    cross.push((e.a[0] + e.m * (y - e.a[1]), e.w as i32));
                 }
                 for (b, &(hx, hy)) in boxes.iter().enumerate() {
                     if let Some(iv) = covered(e, y, hx, hy) {
@@ -966,6 +961,56 @@ impl AreaSpline {
             if near.is_empty() {
                 continue;
             }
+            // the near samples the half-plane rule does not decide (the squares sorted by start
+            // column, a sweep over the disjoint ascending near intervals)
+            squares.sort_unstable_by_key(|q| q.0);
+            todo.clear();
+            {
+                local_sq.clear();
+                let (mut qi, mut si) = (0usize, 0usize);
+                for &(n0, n1) in &near {
+                    local_sq.retain(|q| q.1 > n0);
+                    while qi < squares.len() && squares[qi].0 < n1 {
+                        if squares[qi].1 > n0 {
+                            local_sq.push(squares[qi]);
+                        }
+                        qi += 1;
+                    }
+                    for c in n0..n1 {
+                        while si + 1 < spans.len() && spans[si + 1].0 <= c {
+                            si += 1;
+                        }
+                        let wc = spans[si].1;
+                        if half_plane && wc as u32 <= 1 {
+                            // exactly one edge meets the support square: the half-plane rule
+                            let mut hits = local_sq.iter().filter(|q| q.0 <= c && c < q.1);
+                            if let (Some(&(_, _, ei)), None) = (hits.next(), hits.next()) {
+                                let e = &self.edges[ei as usize];
+                                let (px, py) = (grid.x(c) - e.a[0], y - e.a[1]);
+                                let cross = e.e1 * py - e.e2 * px;
+                                if e.w.abs() == 1.0 && cross.abs() > 1e-7 * r * e.e1.hypot(e.e2) {
+                                    continue; // `orow[c]` already holds `wc == 1`
+                                }
+                            }
+                        }
+                        todo.push(c);
+                    }
+                }
+            }
+            if todo.is_empty() {
+                continue;
+            }
+            // the row contexts of the edges (only on rows with samples to evaluate)
+            ents.clear();
+            for &ei in &band_edges {
+                let e = &self.edges[ei as usize];
+                if e.e2 > 0.0 {
+                    if let Some(ctx) = RowCtx::new(k, e, y - e.a[1]) {
+                        let (c_lo, c_far) = row_columns(k, e, grid, &ctx);
+                        ents.push((ei, ctx, c_lo, c_far));
+                    }
+                }
+            }
             // the far-left constants in column order, summed as `sample_band` sums them
             groups.clear();
             for &(ei, ctx, _, c_far) in &ents {
@@ -989,66 +1034,40 @@ impl AreaSpline {
                 acc += g.1;
                 g.1 = acc;
             }
-            // the near samples, left to right, each near interval with the squares and the
-            // edge contexts that overlap it
-            // (a sweep: both lists sorted by start; near intervals are disjoint and ascending)
-            squares.sort_unstable_by_key(|q| q.0);
+            // the samples to evaluate, left to right, with the edge contexts that overlap them
+            // (a sweep: contexts sorted by their first column, samples ascending)
             ents.retain(|t| t.2 < t.3);
             ents.sort_by_key(|t| t.2);
-            local_sq.clear();
-            let mut active: Vec<(u32, RowCtx, usize, usize)> = Vec::new();
-            let (mut qi, mut ti) = (0usize, 0usize);
-            let (mut si, mut gi) = (0usize, 0usize);
-            for &(n0, n1) in &near {
-                local_sq.retain(|q| q.1 > n0);
-                while qi < squares.len() && squares[qi].0 < n1 {
-                    if squares[qi].1 > n0 {
-                        local_sq.push(squares[qi]);
-                    }
-                    qi += 1;
-                }
-                active.retain(|t| t.3 > n0);
-                while ti < ents.len() && ents[ti].2 < n1 {
-                    if ents[ti].3 > n0 {
+            active.clear();
+            let (mut ti, mut gi) = (0usize, 0usize);
+            let mut changed = true;
+            for &c in &todo {
+                let before = active.len();
+                active.retain(|t| t.3 > c);
+                changed |= active.len() != before;
+                while ti < ents.len() && ents[ti].2 <= c {
+                    if ents[ti].3 > c {
                         active.push(ents[ti]);
+                        changed = true;
                     }
                     ti += 1;
                 }
-                // summed in edge order, as `sample_band` sums
-                local_ents.clear();
-                local_ents.extend(active.iter().copied());
-                local_ents.sort_unstable_by_key(|t| t.0);
-                for c in n0..n1 {
-                    while si + 1 < spans.len() && spans[si + 1].0 <= c {
-                        si += 1;
-                    }
-                    let wc = spans[si].1;
-                    if half_plane && wc as u32 <= 1 {
-                        // exactly one edge meets the support square: the half-plane rule
-                        let mut hits = local_sq.iter().filter(|q| q.0 <= c && c < q.1);
-                        if let (Some(&(_, _, ei)), None) = (hits.next(), hits.next()) {
-                            let e = &self.edges[ei as usize];
-                            let (px, py) = (grid.x(c) - e.a[0], y - e.a[1]);
-                            let cross = e.e1 * py - e.e2 * px;
-                            if e.w.abs() == 1.0 && cross.abs() > 1e-7 * r * e.e1.hypot(e.e2) {
-                                continue; // `orow[c]` already holds `wc == 1`
-                            }
-                        }
-                    }
-                    let mut value = 0.0;
-                    for (ei, ctx, c_lo, c_far) in &local_ents {
-                        if *c_lo <= c && c < *c_far {
-                            let e = &self.edges[*ei as usize];
-                            value += e.w * ctx.value(k, e, grid.x(c) - e.a[0]);
-                            evaluations += 1;
-                        }
-                    }
-                    while gi < groups.len() && groups[gi].0 <= c {
-                        gi += 1;
-                    }
-                    let acc = if gi == 0 { 0.0 } else { groups[gi - 1].1 };
-                    orow[c] = value + acc >= level;
+                if changed {
+                    // summed in edge order, as `sample_band` sums
+                    active.sort_unstable_by_key(|t| t.0);
+                    changed = false;
                 }
+                let mut value = 0.0;
+                for (ei, ctx, _, _) in &active {
+                    let e = &self.edges[*ei as usize];
+                    value += e.w * ctx.value(k, e, grid.x(c) - e.a[0]);
+                    evaluations += 1;
+                }
+                while gi < groups.len() && groups[gi].0 <= c {
+                    gi += 1;
+                }
+                let acc = if gi == 0 { 0.0 } else { groups[gi - 1].1 };
+                orow[c] = value + acc >= level;
             }
         }
         Some(evaluations)
