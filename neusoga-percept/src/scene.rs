@@ -263,6 +263,12 @@ pub trait Segmenter {
     fn segment(&mut self, scene: &Scene<'_>) -> Result<Segmentation, PerceptError>;
     /// A short name for reports (`"identity"`, `"parts"`, `"sam"`, …).
     fn name(&self) -> &str;
+    /// Whether [`Segmenter::segment`] answers every scene with the scene's mask as its only part
+    /// (or with no part). A pipeline may then start the geometry of the mask before the
+    /// segmentation is done. Default `false`; [`IdentitySegmenter`] says `true`.
+    fn keeps_mask(&self) -> bool {
+        false
+    }
 }
 
 impl<S: Segmenter + ?Sized> Segmenter for Box<S> {
@@ -272,6 +278,9 @@ impl<S: Segmenter + ?Sized> Segmenter for Box<S> {
     fn name(&self) -> &str {
         (**self).name()
     }
+    fn keeps_mask(&self) -> bool {
+        (**self).keeps_mask()
+    }
 }
 
 impl<S: Segmenter + ?Sized> Segmenter for &mut S {
@@ -280,6 +289,9 @@ impl<S: Segmenter + ?Sized> Segmenter for &mut S {
     }
     fn name(&self) -> &str {
         (**self).name()
+    }
+    fn keeps_mask(&self) -> bool {
+        (**self).keeps_mask()
     }
 }
 
@@ -300,6 +312,9 @@ impl<S: Segmenter> Segmenter for Result<S, PerceptError> {
             Ok(s) => s.name(),
             Err(_) => "unavailable",
         }
+    }
+    fn keeps_mask(&self) -> bool {
+        matches!(self, Ok(s) if s.keeps_mask())
     }
 }
 
@@ -376,6 +391,11 @@ impl<A: Segmenter, B: Segmenter> Segmenter for Fallback<A, B> {
     fn name(&self) -> &str {
         &self.name
     }
+
+    /// Both segmenters keep the mask.
+    fn keeps_mask(&self) -> bool {
+        self.primary.keeps_mask() && self.fallback.keeps_mask()
+    }
 }
 
 /// The paper's near-identity case on clean masks: the mask unchanged, as one part answering every
@@ -400,5 +420,9 @@ impl Segmenter for IdentitySegmenter {
 
     fn name(&self) -> &str {
         "identity"
+    }
+
+    fn keeps_mask(&self) -> bool {
+        true
     }
 }

@@ -356,3 +356,26 @@ proptest! {
         }
     }
 }
+
+/// Only segmenters that always return the scene's mask say they keep it; compositions keep it
+/// only when every member does.
+#[test]
+fn keeps_mask_through_compositions() {
+    assert!(IdentitySegmenter.keeps_mask());
+    assert!(!PartSegmenter::default().keeps_mask());
+    let boxed: Box<dyn Segmenter> = Box::new(IdentitySegmenter);
+    assert!(boxed.keeps_mask());
+    assert!(IdentitySegmenter.or_else(IdentitySegmenter).keeps_mask());
+    assert!(!IdentitySegmenter
+        .or_else(PartSegmenter::default())
+        .keeps_mask());
+    assert!(!PartSegmenter::default()
+        .or_else(IdentitySegmenter)
+        .keeps_mask());
+    let ok: Result<IdentitySegmenter, PerceptError> = Ok(IdentitySegmenter);
+    assert!(ok.keeps_mask());
+    let unavailable: Result<IdentitySegmenter, PerceptError> = Err(PerceptError::MissingDistance {
+        backend: "x".into(),
+    });
+    assert!(!unavailable.keeps_mask());
+}

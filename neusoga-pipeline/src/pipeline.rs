@@ -37,6 +37,16 @@
 //! otherwise (or if that fails too) the floor is kept and the losses are reported. The report
 //! says which radii were tried, which was chosen and why.
 //!
+//! # Concurrency
+//!
+//! Every stage uses rayon inside (row blocks of the EDT, cores beside voids, rings of stage G,
+//! row bands of `{G ≥ 1/2}`). In addition, when the segmenter keeps the mask
+//! ([`Segmenter::keeps_mask`]: the identity), stage G of the mask does not depend on the
+//! topology, so it runs as a rayon task beside the EDT, the topology and the segmentation; its
+//! result is used only if the segmentation is indeed the mask as its only part (checked, so a
+//! segmenter that claims it wrongly still gets its own parts). [`Timings::total`] is the wall
+//! time, which is then less than the sum of the stage times.
+//!
 //! # Composition of parts
 //!
 //! One part (identity segmenter) → one area spline. A true partition (part decomposition) → the
@@ -53,7 +63,7 @@ use neusoga_areaspline::{
     AreaSpline, Composition, Grid, ImageSize, Kernel, Model, ModelPart, LEVEL,
 };
 use neusoga_percept::{IdentitySegmenter, Prompt, Scene, Segmentation, Segmenter};
-use neusoga_scalespace::{GeometryOptions, MaskGeometry, PartitionGeometry};
+use neusoga_scalespace::{GeomError, GeometryOptions, MaskGeometry, PartitionGeometry};
 use neusoga_topo::{betti_numbers, Betti, DefaultExtractor, Topology, TopologyExtractor};
 use serde::Serialize;
 
@@ -271,7 +281,9 @@ pub struct Timings {
     pub level_set: f64,
     /// Metrics.
     pub metrics: f64,
-    /// Sum of the above.
+    /// Wall time of the whole run. Stages may overlap: with a segmenter that keeps the mask
+    /// ([`Segmenter::keeps_mask`], e.g. the identity) the geometry of the mask runs concurrently
+    /// with the EDT, the topology and the segmentation, so the stage times can add up to more.
     pub total: f64,
 }
 
@@ -608,22 +620,13 @@ impl Pipeline {
         Ok(best)
     }
 
-    /// Run every stage on `obs`.
-    pub fn run(&mut self, obs: &Observation) -> Result<Abstraction, PipelineError> {
-        self.options.validate()?;
+    /// Stages E, T and the segmentation, timed into `timings`.
+    fn front(
+        &mut self,
+        obs: &Observation,
+        timings: &mut Timings,
+    ) -> Result<(Array2<f32>, Topology, Segmentation), PipelineError> {
         let mask = &obs.mask;
-        let (rows, cols) = mask.dim();
-        let pixels = mask.iter().filter(|&&b| b).count();
-        if rows == 0 || cols == 0 || pixels == 0 {
-            return Err(PipelineError::EmptyObservation {
-                source_name: obs.source.clone(),
-                rows,
-                cols,
-                pixels,
-            });
-        }
-        let mut timings = Timings::default();
-
         // EDT.
         let t = Instant::now();
         let edt = neusoga_edt::distance_transform(mask.view());
@@ -658,13 +661,65 @@ impl Pipeline {
             segmentation = IdentitySegmenter.segment(&scene)?;
         }
         timings.segmentation = ms(t);
+        Ok((edt, topology, segmentation))
+    }
+
+    /// Run every stage on `obs`.
+    pub fn run(&mut self, obs: &Observation) -> Result<Abstraction, PipelineError> {
+        self.options.validate()?;
+        let mask = &obs.mask;
+        let (rows, cols) = mask.dim();
+        let pixels = mask.iter().filter(|&&b| b).count();
+        if rows == 0 || cols == 0 || pixels == 0 {
+            return Err(PipelineError::EmptyObservation {
+                source_name: obs.source.clone(),
+                rows,
+                cols,
+                pixels,
+            });
+        }
+        let mut timings = Timings::default();
+        let t_run = Instant::now();
+        let mut params = self.parameters(rows, cols);
+
+        // With a segmenter that keeps the mask, stage G of the mask does not wait for stages
+        // E, T and the segmentation: it runs on the other core meanwhile (and is used only if
+        // the segmentation is indeed the mask as one part).
+        let speculate = self.segmenter.keeps_mask();
+        let mut early: Option<(Result<MaskGeometry, GeomError>, f64)> = None;
+        let (edt, topology, segmentation) = rayon::in_place_scope(|s| {
+            if speculate {
+                let (early, g) = (&mut early, &params.geometry);
+                s.spawn(move |_| {
+                    let t = Instant::now();
+                    let r = neusoga_scalespace::abstract_mask(mask.view(), g);
+                    *early = Some((r, ms(t)));
+                });
+            }
+            self.front(obs, &mut timings)
+        })?;
+        let early =
+            early.filter(|_| segmentation.parts.len() == 1 && segmentation.parts[0].mask == *mask);
 
         // Geometry.
         let t = Instant::now();
-        let mut params = self.parameters(rows, cols);
-        let (mut geometry, mut part_rings, composition) =
-            self.geometry(&segmentation, &params.geometry, rows, cols)?;
-        timings.geometry = ms(t);
+        let (mut geometry, mut part_rings, composition) = match early {
+            Some((g, ms_g)) => {
+                timings.geometry = ms_g;
+                let g = g?;
+                let rings: Vec<Vec<Vec<Point2<f64>>>> = vec![g.rings.clone()];
+                (
+                    PartsGeometry::Separate(vec![g]),
+                    rings,
+                    CompositionMode::Sum,
+                )
+            }
+            None => {
+                let r = self.geometry(&segmentation, &params.geometry, rows, cols)?;
+                timings.geometry = ms(t);
+                r
+            }
+        };
 
         // Symbol, with the Betti check.
         let t = Instant::now();
@@ -831,14 +886,7 @@ impl Pipeline {
             });
             timings.metrics = ms(t);
         }
-        timings.total = timings.edt
-            + timings.topology
-            + timings.segmentation
-            + timings.geometry
-            + timings.symbol
-            + timings.field
-            + timings.level_set
-            + timings.metrics;
+        timings.total = ms(t_run);
         Ok(Abstraction {
             mask: mask.clone(),
             image: obs.image.clone(),

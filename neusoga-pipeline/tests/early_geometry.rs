@@ -1,0 +1,81 @@
+//! Stage G of the mask runs concurrently with stages E, T and the segmentation when the
+//! segmenter keeps the mask: the result must be the one the sequential order gives, and a
+//! segmenter that claims to keep the mask but does not must still be honoured.
+
+use neusoga_percept::{IdentitySegmenter, Part, PerceptError, Scene, Segmentation, Segmenter};
+use neusoga_pipeline::{demo, Pipeline, PipelineOptions};
+
+/// The identity, without the claim (so the pipeline runs the stages in order).
+struct Sequential;
+
+impl Segmenter for Sequential {
+    fn segment(&mut self, scene: &Scene<'_>) -> Result<Segmentation, PerceptError> {
+        IdentitySegmenter.segment(scene)
+    }
+    fn name(&self) -> &str {
+        "identity"
+    }
+}
+
+/// Claims to keep the mask, returns its left half.
+struct LeftHalf;
+
+impl Segmenter for LeftHalf {
+    fn segment(&mut self, scene: &Scene<'_>) -> Result<Segmentation, PerceptError> {
+        let mut mask = scene.mask.to_owned();
+        let cols = mask.ncols();
+        mask.columns_mut()
+            .into_iter()
+            .skip(cols / 2)
+            .for_each(|mut c| c.fill(false));
+        let part = Part {
+            mask,
+            prompts: Vec::new(),
+            score: 1.0,
+            backend: "left-half".into(),
+        };
+        Ok(Segmentation::new(vec![part], "left-half", scene.mask))
+    }
+    fn name(&self) -> &str {
+        "left-half"
+    }
+    fn keeps_mask(&self) -> bool {
+        true
+    }
+}
+
+#[test]
+fn early_geometry_equals_the_sequential_one() {
+    assert!(IdentitySegmenter.keeps_mask());
+    assert!(!Sequential.keeps_mask());
+    for o in &demo::demo_observations(192).unwrap() {
+        let early = Pipeline::new(PipelineOptions::default()).run(o).unwrap();
+        let seq = Pipeline::new(PipelineOptions::default())
+            .with_segmenter(Box::new(Sequential))
+            .run(o)
+            .unwrap();
+        assert_eq!(early.part_rings, seq.part_rings, "{}", o.source);
+        assert_eq!(early.model_mask, seq.model_mask, "{}", o.source);
+        assert_eq!(early.kernel, seq.kernel, "{}", o.source);
+        assert!(early.timings.total > 0.0 && early.timings.geometry > 0.0);
+    }
+}
+
+#[test]
+fn a_false_claim_is_caught() {
+    let o = &demo::demo_observations(192).unwrap()[0];
+    let a = Pipeline::new(PipelineOptions::default())
+        .with_segmenter(Box::new(LeftHalf))
+        .run(o)
+        .unwrap();
+    let cols = o.mask.ncols() as f64;
+    // every control point of the model lies in the left half (plus the smoothing margin)
+    let max_x = a
+        .part_rings
+        .iter()
+        .flatten()
+        .flatten()
+        .map(|p| p.x)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(max_x <= cols / 2.0 + 2.0, "max x {max_x} of {cols}");
+}
