@@ -208,19 +208,21 @@ pub(crate) trait GStore: Send + Sync + Copy {
     fn step(prev: Self, foreground: bool) -> Self;
 }
 
+// The float outputs hold `g` in their bits between the sweeps (never read as numbers): integer
+// steps, no conversions, and the sweeps vectorise.
 impl GStore for f32 {
-    const MAX_ROWS: usize = (1 << 24) - 4;
+    const MAX_ROWS: usize = 1 << 29;
     #[inline(always)]
     fn put(g: u32) -> Self {
-        g as f32
+        f32::from_bits(g)
     }
     #[inline(always)]
     fn get(self) -> u32 {
-        self as i32 as u32
+        self.to_bits()
     }
     #[inline(always)]
     fn step(prev: Self, foreground: bool) -> Self {
-        (prev + 1.0) * (foreground as u8 as f32)
+        f32::from_bits(prev.to_bits().wrapping_add(1) * (foreground as u32))
     }
 }
 
@@ -228,15 +230,15 @@ impl GStore for f64 {
     const MAX_ROWS: usize = 1 << 29;
     #[inline(always)]
     fn put(g: u32) -> Self {
-        g as f64
+        f64::from_bits(g as u64)
     }
     #[inline(always)]
     fn get(self) -> u32 {
-        self as i32 as u32
+        self.to_bits() as u32
     }
     #[inline(always)]
     fn step(prev: Self, foreground: bool) -> Self {
-        (prev + 1.0) * (foreground as u8 as f64)
+        f64::from_bits(prev.to_bits().wrapping_add(1) * (foreground as u64))
     }
 }
 

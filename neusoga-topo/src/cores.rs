@@ -126,16 +126,22 @@ pub fn local_maxima(values: ArrayView2<f32>, min_value: f32) -> Vec<Peak> {
 /// window of NaN only gives −∞, so that NaN never blocks a maximum).
 fn hmax3(row: &[f32], out: &mut [f32]) {
     let n = row.len();
-    let f = |x: f32| if x.is_nan() { f32::NEG_INFINITY } else { x };
     if n == 1 {
-        out[0] = f(row[0]);
-        return;
+        out[0] = row[0];
+    } else {
+        // f32::max returns the other operand when one is NaN: NaN only if all three are
+        out[0] = row[0].max(row[1]);
+        for (o, ((&a, &b), &c)) in out[1..n - 1]
+            .iter_mut()
+            .zip(row.iter().zip(&row[1..]).zip(&row[2..]))
+        {
+            *o = a.max(b).max(c);
+        }
+        out[n - 1] = row[n - 2].max(row[n - 1]);
     }
-    out[0] = f(row[0]).max(f(row[1]));
-    for (o, w) in out[1..n - 1].iter_mut().zip(row.windows(3)) {
-        *o = f(w[0]).max(f(w[1])).max(f(w[2]));
+    for o in out.iter_mut() {
+        *o = if o.is_nan() { f32::NEG_INFINITY } else { *o };
     }
-    out[n - 1] = f(row[n - 2]).max(f(row[n - 1]));
 }
 
 /// Whether an 8-neighbour of `(r, c)` equals `v`.
