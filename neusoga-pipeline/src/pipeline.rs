@@ -669,13 +669,13 @@ impl Pipeline {
         self.options.validate()?;
         let mask = &obs.mask;
         let (rows, cols) = mask.dim();
-        let pixels = mask.iter().filter(|&&b| b).count();
-        if rows == 0 || cols == 0 || pixels == 0 {
+        // `any` stops at the first object pixel: the error is raised only when there is none
+        if rows == 0 || cols == 0 || !mask.iter().any(|&b| b) {
             return Err(PipelineError::EmptyObservation {
                 source_name: obs.source.clone(),
                 rows,
                 cols,
-                pixels,
+                pixels: 0,
             });
         }
         let mut timings = Timings::default();
