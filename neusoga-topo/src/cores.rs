@@ -59,22 +59,64 @@ pub fn local_maxima(values: ArrayView2<f32>, min_value: f32) -> Vec<Peak> {
         return Vec::new();
     };
     let thr = if min_value > 0.0 { min_value } else { 0.0 };
+    if rows == 0 || cols == 0 {
+        return Vec::new();
+    }
+    // Row bands scanned independently (each reads one row beyond its ends), concatenated in
+    // order: the same raster order as one scan.
+    const BAND: usize = 64;
+    let scan = |b: usize| scan_rows(data, rows, cols, thr, b * BAND, ((b + 1) * BAND).min(rows));
+    let bands = rows.div_ceil(BAND);
+    #[cfg(feature = "parallel")]
+    let found: Vec<(Vec<Peak>, Vec<usize>)> = {
+        use rayon::prelude::*;
+        if rows * cols >= 1 << 16 {
+            (0..bands).into_par_iter().map(scan).collect()
+        } else {
+            (0..bands).map(scan).collect()
+        }
+    };
+    #[cfg(not(feature = "parallel"))]
+    let found: Vec<(Vec<Peak>, Vec<usize>)> = (0..bands).map(scan).collect();
     let mut peaks = Vec::new();
     let mut flat: Vec<usize> = Vec::new();
-    if rows == 0 || cols == 0 {
-        return peaks;
+    for (p, f) in found {
+        peaks.extend(p);
+        flat.extend(f);
     }
+    if !flat.is_empty() {
+        resolve_plateaus(data, rows, cols, &flat, &mut peaks);
+        peaks.sort_by_key(|p| (p.pixel[0], p.pixel[1]));
+    }
+    peaks
+}
+
+/// The candidates of rows `r0..r1` (`r0 < r1 <= rows`): strict maxima as peaks, pixels with
+/// an equal neighbour (possible plateaus) as flat indices, both in raster order.
+fn scan_rows(
+    data: &[f32],
+    rows: usize,
+    cols: usize,
+    thr: f32,
+    r0: usize,
+    r1: usize,
+) -> (Vec<Peak>, Vec<usize>) {
+    let mut peaks = Vec::new();
+    let mut flat: Vec<usize> = Vec::new();
     // Separable 3×3 maximum: horizontal maxima of the rows above, at and below `r`, rolled.
     let row = |r: usize| &data[r * cols..(r + 1) * cols];
     let mut hu = vec![f32::NEG_INFINITY; cols];
     let mut hc = vec![f32::NEG_INFINITY; cols];
     let mut hd = vec![f32::NEG_INFINITY; cols];
-    hmax3(row(0), &mut hc);
-    if rows > 1 {
-        hmax3(row(1), &mut hd);
+    if r0 > 0 {
+        hmax3(row(r0 - 1), &mut hu);
+    }
+    hmax3(row(r0), &mut hc);
+    if r0 + 1 < rows {
+        hmax3(row(r0 + 1), &mut hd);
     }
     const BLOCK: usize = 16;
-    for r in 0..rows {
+    for r in r0..r1 {
         let cur = row(r);
         for c0 in (0..cols).step_by(BLOCK) {
             let c1 = (c0 + BLOCK).min(cols);
@@ -115,11 +157,7 @@ pub fn local_maxima(values: ArrayView2<f32>, min_value: f32) -> Vec<Peak> {
             hd.fill(f32::NEG_INFINITY);
         }
     }
-    if !flat.is_empty() {
-        resolve_plateaus(data, rows, cols, &flat, &mut peaks);
-        peaks.sort_by_key(|p| (p.pixel[0], p.pixel[1]));
-    }
-    peaks
+    (peaks, flat)
 }
 
 /// `out[c] = max(row[c-1], row[c], row[c+1])` (existing neighbours only, NaN ignored: a
@@ -402,7 +440,49 @@ mod tests {
         out
     }
 
+    fn levels_array(rows: usize, cols: usize, seed: u64, levels: u32, nan: bool) -> Array2<f32> {
+        let mut st = seed | 1;
+        Array2::from_shape_fn((rows, cols), |_| {
+            st ^= st << 13;
+            st ^= st >> 7;
+            st ^= st << 17;
+            let k = (st >> 40) as u32 % (levels + 1);
+            if nan && k == levels {
+                f32::NAN
+            } else {
+                k as f32
+            }
+        })
+    }
+
+    fn found(d: &Array2<f32>, thr: f32) -> Vec<(usize, usize, u32, usize)> {
+        let mut got: Vec<_> = local_maxima(d.view(), thr)
+            .iter()
+            .map(|p| (p.pixel[0], p.pixel[1], p.value.to_bits(), p.plateau))
+            .collect();
+        got.sort_unstable();
+        got
+    }
+
+    /// Large enough for the parallel row bands (plateaus cross the band boundaries).
+    #[test]
+    fn banded_scan_matches_the_definition() {
+        for (seed, levels) in [(7u64, 2u32), (8, 3), (9, 6)] {
+            let d = levels_array(301, 233, seed, levels, seed == 8);
+            assert_eq!(found(&d, 0.0), brute(&d, 0.0), "seed {seed}");
+        }
+    }
+
     proptest! {
+        /// Tall arrays: several row bands.
+        #[test]
+        fn tall_arrays_match_the_definition(
+            rows in 60usize..200, cols in 1usize..20, seed in any::<u64>(), levels in 1u32..4,
+        ) {
+            let d = levels_array(rows, cols, seed, levels, false);
+            prop_assert_eq!(found(&d, 0.0), brute(&d, 0.0));
+        }
+
         /// The blocked scan finds exactly the plateaus the definition gives (values from a small
         /// set, so that plateaus and ties are common; widths across several 16-pixel blocks).
         #[test]
