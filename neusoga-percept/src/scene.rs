@@ -159,11 +159,10 @@ pub(crate) fn check_distance(
     }
     let bad = |v: &f32| !(*v >= 0.0 && *v < f32::INFINITY);
     // a flat, branch-free scan first (the common, valid case); indices only for the error
-    let ok = |v: f32| (0.0..f32::INFINITY).contains(&v) as u32;
     let any_bad = match d.as_slice() {
         Some(s) => s
             .chunks(4096)
-            .any(|c| c.iter().fold(1u32, |acc, &v| acc & ok(v)) == 0),
+            .any(|c| c.iter().fold(false, |acc, v| acc | bad(v))),
         None => d.iter().any(bad),
     };
     if any_bad {
