@@ -165,21 +165,24 @@ fn scan_rows(
 fn hmax3(row: &[f32], out: &mut [f32]) {
     let n = row.len();
     if n == 1 {
-        out[0] = row[0];
-    } else {
-        // f32::max returns the other operand when one is NaN: NaN only if all three are
-        out[0] = row[0].max(row[1]);
-        for (o, ((&a, &b), &c)) in out[1..n - 1]
-            .iter_mut()
-            .zip(row.iter().zip(&row[1..]).zip(&row[2..]))
-        {
-            *o = a.max(b).max(c);
-        }
-        out[n - 1] = row[n - 2].max(row[n - 1]);
+        out[0] = if row[0].is_nan() {
+            f32::NEG_INFINITY
+        } else {
+            row[0]
+        };
+        return;
     }
-    for o in out.iter_mut() {
-        *o = if o.is_nan() { f32::NEG_INFINITY } else { *o };
+    // NaN compares false: `m` starts at −∞ and only takes greater values
+    let mx = |a: f32, b: f32| if b > a { b } else { a };
+    let ninf = f32::NEG_INFINITY;
+    out[0] = mx(mx(ninf, row[0]), row[1]);
+    for (o, ((&a, &b), &c)) in out[1..n - 1]
+        .iter_mut()
+        .zip(row.iter().zip(&row[1..]).zip(&row[2..]))
+    {
+        *o = mx(mx(mx(ninf, a), b), c);
     }
+    out[n - 1] = mx(mx(ninf, row[n - 2]), row[n - 1]);
 }
 
 /// Whether an 8-neighbour of `(r, c)` equals `v`.
