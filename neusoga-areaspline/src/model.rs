@@ -382,13 +382,14 @@ impl Model {
 
     /// The model's field (see [`ModelField`]).
     pub fn field(&self) -> Result<ModelField, SplineError> {
-        let parts = self.splines()?;
+        let mut parts = self.splines()?;
         let op = match self.composition {
             Composition::Sum => {
-                let sum = if parts.is_empty() {
-                    AreaSpline::new(Vec::new(), self.kernel.clone())?
-                } else {
-                    AreaSpline::sum(&parts)?
+                let sum = match parts.len() {
+                    0 => AreaSpline::new(Vec::new(), self.kernel.clone())?,
+                    // the sum of one spline is that spline (its edges are already merged)
+                    1 => parts.remove(0),
+                    _ => AreaSpline::sum(&parts)?,
                 };
                 return Ok(ModelField {
                     parts: vec![sum],
@@ -439,6 +440,17 @@ impl ModelField {
     /// The area splines combined (one for a sum).
     pub fn parts(&self) -> &[AreaSpline] {
         &self.parts
+    }
+
+    /// Whether the field is the exact sum of the model's parts (then [`ModelField::parts`] holds
+    /// that one sum), rather than a union of them (then it holds every part's spline, in order).
+    pub fn is_sum(&self) -> bool {
+        self.op.is_none()
+    }
+
+    /// The area splines combined, by value.
+    pub fn into_parts(self) -> Vec<AreaSpline> {
+        self.parts
     }
 
     /// Samples the field on `grid`: the exact fast raster of each part, combined pointwise

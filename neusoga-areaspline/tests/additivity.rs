@@ -111,6 +111,33 @@ proptest! {
         prop_assert_eq!(merged.sample(&grid).unwrap(), whole.sample(&grid).unwrap());
     }
 
+    /// The sum of one spline is that spline, bit for bit (what lets `Model::field` skip the
+    /// merge for a one-part sum).
+    #[test]
+    fn sum_of_one_is_itself(
+        radii in prop::collection::vec(0.0f64..1.0, 3..24),
+        jitter in prop::collection::vec(0.0f64..1.0, 24),
+        hole_radii in prop::collection::vec(0.0f64..1.0, 3..9),
+        hole in any::<bool>(),
+        d in 0usize..=3,
+        h in 0.3f64..2.5,
+    ) {
+        let mut rings = vec![star(3.0, 7.0, &radii, &jitter)];
+        if hole {
+            let mut inner = star(0.5, 2.5, &hole_radii, &jitter);
+            inner.reverse();
+            rings.push(inner);
+        }
+        let one = AreaSpline::new(rings, Kernel::new(d, h).unwrap()).unwrap();
+        let sum = AreaSpline::sum(std::slice::from_ref(&one)).unwrap();
+        prop_assert_eq!(sum.edges(), one.edges());
+        prop_assert_eq!(sum.rings(), one.rings());
+        prop_assert_eq!(sum.area().to_bits(), one.area().to_bits());
+        prop_assert_eq!(sum.centroid(), one.centroid());
+        let grid = Grid::new(-8.0, -8.0, 0.4, 0.4, 41, 41);
+        prop_assert_eq!(sum.sample(&grid).unwrap(), one.sample(&grid).unwrap());
+    }
+
     #[test]
     fn reversed_edge_cancels_exactly(
         ax in -5.0f64..5.0, ay in -5.0f64..5.0, bx in -5.0f64..5.0, by in -5.0f64..5.0,

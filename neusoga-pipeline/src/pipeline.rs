@@ -60,7 +60,7 @@ use std::time::Instant;
 use nalgebra::Point2;
 use ndarray::Array2;
 use neusoga_areaspline::{
-    AreaSpline, Composition, Grid, ImageSize, Kernel, Model, ModelPart, LEVEL,
+    AreaSpline, Composition, Grid, ImageSize, Kernel, Model, ModelField, ModelPart, LEVEL,
 };
 use neusoga_percept::{IdentitySegmenter, Prompt, Scene, Segmentation, Segmenter};
 use neusoga_scalespace::{GeomError, GeometryOptions, MaskGeometry, PartitionGeometry};
@@ -437,6 +437,10 @@ fn size_scale(rows: usize, cols: usize) -> f64 {
     rows.max(cols) as f64 / 512.0
 }
 
+/// One synthesis of the radius search: the model, its field, `{G ≥ 1/2}`, the kernel, and
+/// whether the Betti numbers were kept.
+type Synthesis = (Model, ModelField, Array2<bool>, Kernel, bool);
+
 impl Pipeline {
     /// A pipeline with the identity segmenter and the default topology extractor.
     pub fn new(options: PipelineOptions) -> Self {
@@ -568,41 +572,40 @@ impl Pipeline {
         obs: &Observation,
         conn: neusoga_topo::Connectivity,
         tried: &mut Vec<f64>,
-    ) -> Result<(Model, Array2<bool>, Kernel, bool), PipelineError> {
+    ) -> Result<Synthesis, PipelineError> {
         let (rows, cols) = obs.mask.dim();
         let d = self.options.degree;
-        let mut synthesise =
-            |k: usize| -> Result<(Model, Array2<bool>, Kernel, bool), PipelineError> {
-                let radius = radii[k];
-                tried.push(radius);
-                let kernel = Kernel::from_radius(d, radius)?;
-                let model = build_model(
-                    part_rings,
-                    &kernel,
-                    composition,
-                    cols,
-                    rows,
-                    Some(&obs.frame),
-                );
-                // {G ≥ 1/2} directly: G is evaluated only near the control polygons
-                let model_mask = model.field()?.sample_mask(grid, LEVEL)?;
-                let ok =
-                    !self.options.betti_check || betti_numbers(model_mask.view(), conn) == target;
-                Ok((model, model_mask, kernel, ok))
-            };
+        let mut synthesise = |k: usize| -> Result<Synthesis, PipelineError> {
+            let radius = radii[k];
+            tried.push(radius);
+            let kernel = Kernel::from_radius(d, radius)?;
+            let model = build_model(
+                part_rings,
+                &kernel,
+                composition,
+                cols,
+                rows,
+                Some(&obs.frame),
+            );
+            // {G ≥ 1/2} directly: G is evaluated only near the control polygons
+            let field = model.field()?;
+            let model_mask = field.sample_mask(grid, LEVEL)?;
+            let ok = !self.options.betti_check || betti_numbers(model_mask.view(), conn) == target;
+            Ok((model, field, model_mask, kernel, ok))
+        };
         let first = synthesise(0)?;
         let last_k = radii.len() - 1;
-        if first.3 || last_k == 0 {
+        if first.4 || last_k == 0 {
             return Ok(first);
         }
         // one step down first (the usual case: a slightly smaller kernel suffices), then the
         // floor, then bisection between the two
         let second = synthesise(1)?;
-        if second.3 || last_k == 1 {
+        if second.4 || last_k == 1 {
             return Ok(second);
         }
         let at_floor = synthesise(last_k)?;
-        if !at_floor.3 {
+        if !at_floor.4 {
             // no radius keeps the topology: the floor loses the least (reported in `lost`)
             return Ok(at_floor);
         }
@@ -610,7 +613,7 @@ impl Pipeline {
         while hi - lo > 1 {
             let mid = (lo + hi) / 2;
             let r = synthesise(mid)?;
-            if r.3 {
+            if r.4 {
                 hi = mid;
                 best = r;
             } else {
@@ -776,7 +779,8 @@ impl Pipeline {
                 tried,
             )
         };
-        let (mut model, mut model_mask, mut kernel, ok) = search(&part_rings, target, &mut tried)?;
+        let (mut model, mut field_g, mut model_mask, mut kernel, ok) =
+            search(&part_rings, target, &mut tried)?;
         // Error-bounded mode: if the fitted control polygons lost the topology at every radius
         // down to the floor (a pinched neck or slit the Betti check cannot restore), stage G
         // again with every ring kept as traced, whose pixel centres stay inside at R ≤ 1/2 px.
@@ -793,9 +797,10 @@ impl Pipeline {
             let (g2, r2, _) = self.geometry(&segmentation, &g, rows, cols)?;
             extra_geometry = ms(t_geom);
             let target2 = achievable_betti(betti_obs, &g2);
-            let (m2, mask2, k2, ok2) = search(&r2, target2, &mut tried)?;
+            let (m2, f2, mask2, k2, ok2) = search(&r2, target2, &mut tried)?;
             if ok2 {
-                (geometry, part_rings, model, model_mask, kernel) = (g2, r2, m2, mask2, k2);
+                (geometry, part_rings, model, field_g, model_mask, kernel) =
+                    (g2, r2, m2, f2, mask2, k2);
                 params.geometry = g;
                 traced_fallback = true;
             }
@@ -896,7 +901,12 @@ impl Pipeline {
             segmentation,
             geometry,
             part_rings,
-            splines: model.splines()?,
+            // a union's field holds the part splines, and so does a one-part sum
+            splines: if !field_g.is_sum() || model.parts.len() == 1 {
+                field_g.into_parts()
+            } else {
+                model.splines()?
+            },
             model,
             composition,
             field,

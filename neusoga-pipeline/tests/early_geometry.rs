@@ -58,6 +58,13 @@ fn early_geometry_equals_the_sequential_one() {
         assert_eq!(early.model_mask, seq.model_mask, "{}", o.source);
         assert_eq!(early.kernel, seq.kernel, "{}", o.source);
         assert!(early.timings.total > 0.0 && early.timings.geometry > 0.0);
+        // the splines handed out (taken from the field of the chosen synthesis) are the model's
+        let from_model = early.model.splines().unwrap();
+        assert_eq!(early.splines.len(), from_model.len());
+        for (a, b) in early.splines.iter().zip(&from_model) {
+            assert_eq!(a.edges(), b.edges());
+            assert_eq!(a.rings(), b.rings());
+        }
     }
 }
 
