@@ -67,6 +67,22 @@ fn triangulate(rings: &[Vec<Point2<f64>>]) -> Vec<Vec<Point2<f64>>> {
     tris
 }
 
+/// A star of radius 3–7, with (if `hole`) a reversed star of radius 0.5–2.5 inside.
+fn star_with_hole(
+    radii: &[f64],
+    jitter: &[f64],
+    hole_radii: &[f64],
+    hole: bool,
+) -> Vec<Vec<Point2<f64>>> {
+    let mut rings = vec![star(3.0, 7.0, radii, jitter)];
+    if hole {
+        let mut inner = star(0.5, 2.5, hole_radii, jitter);
+        inner.reverse();
+        rings.push(inner);
+    }
+    rings
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(16))]
 
@@ -80,12 +96,7 @@ proptest! {
         h in 0.3f64..2.5,
         qs in prop::collection::vec((-8.0f64..8.0, -8.0f64..8.0), 12),
     ) {
-        let mut rings = vec![star(3.0, 7.0, &radii, &jitter)];
-        if hole {
-            let mut inner = star(0.5, 2.5, &hole_radii, &jitter);
-            inner.reverse();
-            rings.push(inner);
-        }
+        let rings = star_with_hole(&radii, &jitter, &hole_radii, hole);
         let k = Kernel::new(d, h).unwrap();
         let whole = AreaSpline::new(rings.clone(), k.clone()).unwrap();
         let tris = triangulate(&rings);
@@ -122,12 +133,7 @@ proptest! {
         d in 0usize..=3,
         h in 0.3f64..2.5,
     ) {
-        let mut rings = vec![star(3.0, 7.0, &radii, &jitter)];
-        if hole {
-            let mut inner = star(0.5, 2.5, &hole_radii, &jitter);
-            inner.reverse();
-            rings.push(inner);
-        }
+        let rings = star_with_hole(&radii, &jitter, &hole_radii, hole);
         let one = AreaSpline::new(rings, Kernel::new(d, h).unwrap()).unwrap();
         let sum = AreaSpline::sum(std::slice::from_ref(&one)).unwrap();
         prop_assert_eq!(sum.edges(), one.edges());
