@@ -44,8 +44,11 @@
 //! ([`Segmenter::keeps_mask`]: the identity), stage G of the mask does not depend on the
 //! topology, so it runs as a rayon task beside the EDT, the topology and the segmentation; its
 //! result is used only if the segmentation is indeed the mask as its only part (checked, so a
-//! segmenter that claims it wrongly still gets its own parts). [`Timings::total`] is the wall
-//! time, which is then less than the sum of the stage times.
+//! segmenter that claims it wrongly still gets its own parts). Likewise, when the topology
+//! extractor can take a labelling computed beforehand
+//! ([`TopologyExtractor::labelling_connectivity`]), the calling thread labels the mask's runs
+//! while rayon's workers compute the EDT. [`Timings::total`] is the wall time, which is then less
+//! than the sum of the stage times.
 //!
 //! # Composition of parts
 //!
@@ -64,7 +67,9 @@ use neusoga_areaspline::{
 };
 use neusoga_percept::{IdentitySegmenter, Prompt, Scene, Segmentation, Segmenter};
 use neusoga_scalespace::{GeomError, GeometryOptions, MaskGeometry, PartitionGeometry};
-use neusoga_topo::{betti_numbers, Betti, DefaultExtractor, Topology, TopologyExtractor};
+use neusoga_topo::{
+    betti_numbers, Betti, DefaultExtractor, RunLabels, Topology, TopologyExtractor,
+};
 use serde::Serialize;
 
 use crate::metrics::{self, CurveDistance};
@@ -630,15 +635,33 @@ impl Pipeline {
         timings: &mut Timings,
     ) -> Result<(Array2<f32>, Topology, Segmentation), PipelineError> {
         let mask = &obs.mask;
-        // EDT.
+        // EDT, and beside it (on this thread, which would otherwise wait for rayon's workers)
+        // the labelling, when the extractor can take one computed beforehand.
         let t = Instant::now();
-        let edt = neusoga_edt::distance_transform(mask.view());
-        timings.edt = ms(t);
+        let mut edt_ms = 0.0;
+        let mut edt = None;
+        let labels = rayon::in_place_scope(|s| {
+            let (edt, edt_ms) = (&mut edt, &mut edt_ms);
+            s.spawn(move |_| {
+                *edt = Some(neusoga_edt::distance_transform(mask.view()));
+                *edt_ms = ms(t);
+            });
+            let conn = self.extractor.labelling_connectivity()?;
+            let t_l = Instant::now();
+            Some((RunLabels::new(mask.view(), conn), ms(t_l)))
+        });
+        let edt = edt.unwrap_or_else(|| neusoga_edt::distance_transform(mask.view()));
+        timings.edt = edt_ms;
 
-        // Topology.
+        // Topology (the labelling counts here, although it ran beside the EDT).
         let t = Instant::now();
-        let topology = self.extractor.extract(mask.view(), edt.view())?;
-        timings.topology = ms(t);
+        let topology = match &labels {
+            Some((l, _)) => self
+                .extractor
+                .extract_labelled(mask.view(), edt.view(), l)?,
+            None => self.extractor.extract(mask.view(), edt.view())?,
+        };
+        timings.topology = ms(t) + labels.as_ref().map_or(0.0, |l| l.1);
 
         // Segmentation.
         let t = Instant::now();

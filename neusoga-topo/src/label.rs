@@ -145,7 +145,7 @@ struct Stat {
 const NONE: u32 = u32::MAX;
 
 /// A run of equal pixels in one row: columns `start..end`.
-#[derive(Clone, Copy)]
+#[derive(Debug, Clone, Copy)]
 struct Run {
     start: u32,
     end: u32,
@@ -419,11 +419,25 @@ fn resolve(scan: &mut Scan) -> Resolved {
 /// `k`, `HOLE | (j + 1)` hole `j`.
 pub(crate) const HOLE: u32 = 1 << 31;
 
-/// A labelling kept as runs (no label images): what the topology stage needs, at the cost of
-/// one scan.
-pub(crate) struct RunLabels {
+/// A labelling kept as runs (no label images): the components and holes of [`label`], with
+/// pixel membership answered from the row runs. It costs one scan of the mask and a few bytes
+/// per run, so a caller can compute it beside the EDT and hand it to
+/// [`extract_labelled`](crate::extract_labelled).
+///
+/// ```
+/// use ndarray::array;
+/// use neusoga_topo::{Connectivity, RunLabels};
+/// let ring = array![[true, true, true], [true, false, true], [true, true, true]];
+/// let l = RunLabels::new(ring.view(), Connectivity::Eight);
+/// assert_eq!((l.components().len(), l.holes().len()), (1, 1));
+/// assert_eq!(l.component_at(0, 0), Some(0));
+/// assert_eq!(l.component_at(1, 1), None);
+/// ```
+#[derive(Debug, Clone)]
+pub struct RunLabels {
     rows: usize,
     cols: usize,
+    conn: Connectivity,
     /// Runs row by row; `label` holds the run's code (see [`HOLE`]).
     runs: Vec<Run>,
     row_start: Vec<usize>,
@@ -432,8 +446,8 @@ pub(crate) struct RunLabels {
 }
 
 impl RunLabels {
-    /// Labels `mask` under `conn`.
-    pub(crate) fn new(mask: ArrayView2<bool>, conn: Connectivity) -> Self {
+    /// Labels `mask`: foreground under `conn`, background under the dual connectivity.
+    pub fn new(mask: ArrayView2<bool>, conn: Connectivity) -> Self {
         let mut s = scan(mask, conn);
         let res = resolve(&mut s);
         let mut runs = s.runs;
@@ -451,6 +465,7 @@ impl RunLabels {
         Self {
             rows: s.rows,
             cols: s.cols,
+            conn,
             runs,
             row_start: s.row_start,
             components: res.components,
@@ -460,6 +475,38 @@ impl RunLabels {
 
     fn row(&self, r: usize) -> &[Run] {
         &self.runs[self.row_start[r]..self.row_start[r + 1]]
+    }
+
+    /// The foreground components, in raster order of their first pixel.
+    pub fn components(&self) -> &[Component] {
+        &self.components
+    }
+
+    /// The holes, in raster order of their first pixel.
+    pub fn holes(&self) -> &[Hole] {
+        &self.holes
+    }
+
+    /// `(rows, cols)` of the labelled mask.
+    pub fn dim(&self) -> (usize, usize) {
+        (self.rows, self.cols)
+    }
+
+    /// The foreground connectivity it was labelled with.
+    pub fn connectivity(&self) -> Connectivity {
+        self.conn
+    }
+
+    /// The component of pixel `(row, col)`, `None` on background or outside the mask.
+    pub fn component_at(&self, row: usize, col: usize) -> Option<usize> {
+        let code = self.code_at(row, col);
+        (code != 0 && code & HOLE == 0).then(|| code as usize - 1)
+    }
+
+    /// The hole of pixel `(row, col)`, `None` elsewhere.
+    pub fn hole_at(&self, row: usize, col: usize) -> Option<usize> {
+        let code = self.code_at(row, col);
+        (code & HOLE != 0).then(|| (code & !HOLE) as usize - 1)
     }
 
     /// The code of pixel `(r, c)`.
@@ -507,8 +554,8 @@ impl RunLabels {
         m
     }
 
-    /// The label images.
-    pub(crate) fn into_labelling(self) -> Labelling {
+    /// The label images ([`label`]'s result).
+    pub fn into_labelling(self) -> Labelling {
         let (rows, cols) = (self.rows, self.cols);
         let mut labels = Array2::<u32>::zeros((rows, cols));
         let mut hole_labels = Array2::<u32>::zeros((rows, cols));
@@ -664,8 +711,7 @@ impl Members for Labelling {
 
 impl Members for RunLabels {
     fn component_at(&self, r: usize, c: usize) -> Option<usize> {
-        let code = self.code_at(r, c);
-        (code != 0 && code & HOLE == 0).then(|| code as usize - 1)
+        RunLabels::component_at(self, r, c)
     }
     fn component_pixels(&self, comp: &Component, f: &mut dyn FnMut(usize, usize)) {
         let b = &comp.bbox;

@@ -56,10 +56,10 @@ use ndarray::ArrayView2;
 use serde::{Deserialize, Serialize};
 
 pub use cores::{local_maxima, pixel_center, Core, Peak};
+use label::Members;
 pub use label::{
-    betti_numbers, euler_number, label, Betti, BoundingBox, Component, Hole, Labelling,
+    betti_numbers, euler_number, label, Betti, BoundingBox, Component, Hole, Labelling, RunLabels,
 };
-use label::{Members, RunLabels};
 pub use medial::{medial_axis, MedialAxis, MedialEdge, MedialNode, MedialNodeKind, MedialOptions};
 pub use voids::Void;
 
@@ -180,6 +180,14 @@ pub enum TopoError {
     /// The distance transform failed.
     #[error("distance transform failed: {0}")]
     Edt(String),
+    /// A labelling computed beforehand used another connectivity than the options.
+    #[error("the labelling was computed with {labelled:?}-connected foreground, the options ask for {expected:?}")]
+    ConnectivityMismatch {
+        /// Connectivity of the labelling.
+        labelled: Connectivity,
+        /// Connectivity of the options.
+        expected: Connectivity,
+    },
 }
 
 /// Everything stage T extracts from a mask; serialises to the `topology.json` of DESIGN §5
@@ -226,6 +234,24 @@ impl Topology {
 pub trait TopologyExtractor {
     /// Extracts the topology of `mask` given its EDT `edt` (same shape).
     fn extract(&self, mask: ArrayView2<bool>, edt: ArrayView2<f32>) -> Result<Topology, TopoError>;
+
+    /// The connectivity under which this extractor can use a [`RunLabels`] computed
+    /// beforehand (e.g. beside the EDT), or `None` (the default) if it cannot.
+    fn labelling_connectivity(&self) -> Option<Connectivity> {
+        None
+    }
+
+    /// [`TopologyExtractor::extract`] with the labelling of `mask` already computed under
+    /// [`TopologyExtractor::labelling_connectivity`]. The default ignores it.
+    fn extract_labelled(
+        &self,
+        mask: ArrayView2<bool>,
+        edt: ArrayView2<f32>,
+        labels: &RunLabels,
+    ) -> Result<Topology, TopoError> {
+        let _ = labels;
+        self.extract(mask, edt)
+    }
 }
 
 /// The extractor of this crate (components, holes, cores, voids, optional medial axis).
@@ -245,6 +271,19 @@ impl DefaultExtractor {
 impl TopologyExtractor for DefaultExtractor {
     fn extract(&self, mask: ArrayView2<bool>, edt: ArrayView2<f32>) -> Result<Topology, TopoError> {
         extract_with(mask, edt, &self.options)
+    }
+
+    fn labelling_connectivity(&self) -> Option<Connectivity> {
+        Some(self.options.connectivity)
+    }
+
+    fn extract_labelled(
+        &self,
+        mask: ArrayView2<bool>,
+        edt: ArrayView2<f32>,
+        labels: &RunLabels,
+    ) -> Result<Topology, TopoError> {
+        extract_labelled(mask, edt, labels, &self.options)
     }
 }
 
@@ -287,16 +326,7 @@ pub fn cores_with_labels(
 ) -> Result<Vec<Core>, TopoError> {
     options.validate()?;
     check_shapes(mask, edt)?;
-    if labelling.labels.dim() != mask.dim() {
-        let (mask_rows, mask_cols) = mask.dim();
-        let (edt_rows, edt_cols) = labelling.labels.dim();
-        return Err(TopoError::ShapeMismatch {
-            mask_rows,
-            mask_cols,
-            edt_rows,
-            edt_cols,
-        });
-    }
+    same_shape(mask.dim(), labelling.labels.dim())?;
     Ok(cores_with(
         mask,
         edt,
@@ -306,18 +336,23 @@ pub fn cores_with_labels(
     ))
 }
 
+/// [`TopoError::ShapeMismatch`] unless `other` (an EDT or a labelling) has the mask's shape.
+fn same_shape(mask: (usize, usize), other: (usize, usize)) -> Result<(), TopoError> {
+    if mask == other {
+        return Ok(());
+    }
+    let ((mask_rows, mask_cols), (edt_rows, edt_cols)) = (mask, other);
+    Err(TopoError::ShapeMismatch {
+        mask_rows,
+        mask_cols,
+        edt_rows,
+        edt_cols,
+    })
+}
+
 fn check_shapes(mask: ArrayView2<bool>, edt: ArrayView2<f32>) -> Result<(), TopoError> {
     check_nonempty(mask)?;
-    if mask.dim() != edt.dim() {
-        let (mask_rows, mask_cols) = mask.dim();
-        let (edt_rows, edt_cols) = edt.dim();
-        return Err(TopoError::ShapeMismatch {
-            mask_rows,
-            mask_cols,
-            edt_rows,
-            edt_cols,
-        });
-    }
+    same_shape(mask.dim(), edt.dim())?;
     Ok(())
 }
 
@@ -412,16 +447,50 @@ pub fn extract_with(
     check_shapes(mask, edt)?;
     // runs, not label images: the cores and voids look up only a few pixels and a few sets
     let lab = RunLabels::new(mask, options.connectivity);
+    extract_runs(mask, edt, &lab, options)
+}
+
+/// [`extract_with`] given the run labelling of `mask` (computed with [`RunLabels::new`] under
+/// `options.connectivity`, for instance concurrently with the EDT).
+///
+/// # Errors
+/// [`TopoError::ShapeMismatch`] when the labelling or the EDT has another shape than the mask,
+/// [`TopoError::ConnectivityMismatch`] when it was labelled under another connectivity, and the
+/// errors of [`extract_with`].
+pub fn extract_labelled(
+    mask: ArrayView2<bool>,
+    edt: ArrayView2<f32>,
+    labels: &RunLabels,
+    options: &TopologyOptions,
+) -> Result<Topology, TopoError> {
+    options.validate()?;
+    check_shapes(mask, edt)?;
+    same_shape(mask.dim(), labels.dim())?;
+    if labels.connectivity() != options.connectivity {
+        return Err(TopoError::ConnectivityMismatch {
+            labelled: labels.connectivity(),
+            expected: options.connectivity,
+        });
+    }
+    extract_runs(mask, edt, labels, options)
+}
+
+fn extract_runs(
+    mask: ArrayView2<bool>,
+    edt: ArrayView2<f32>,
+    lab: &RunLabels,
+    options: &TopologyOptions,
+) -> Result<Topology, TopoError> {
     // cores and voids depend only on the labelling: concurrently with `parallel`
     #[cfg(feature = "parallel")]
     let (cores, voids) = rayon::join(
-        || cores_with(mask, edt, &lab.components, &lab, options),
-        || voids::voids(mask, &lab.holes, &lab),
+        || cores_with(mask, edt, &lab.components, lab, options),
+        || voids::voids(mask, &lab.holes, lab),
     );
     #[cfg(not(feature = "parallel"))]
     let (cores, voids) = (
-        cores_with(mask, edt, &lab.components, &lab, options),
-        voids::voids(mask, &lab.holes, &lab),
+        cores_with(mask, edt, &lab.components, lab, options),
+        voids::voids(mask, &lab.holes, lab),
     );
     let medial_axis = if options.medial_axis {
         Some(medial_axis(mask, edt, &options.medial)?)
@@ -439,8 +508,8 @@ pub fn extract_with(
         connectivity: options.connectivity,
         betti,
         euler: betti.euler(),
-        components: lab.components,
-        holes: lab.holes,
+        components: lab.components.clone(),
+        holes: lab.holes.clone(),
         cores,
         voids,
         medial_axis,
@@ -510,7 +579,55 @@ mod tests {
                 &cores_with_labels(mask.view(), edt.view(), &images, &options).unwrap()
             );
             prop_assert_eq!(&topo.voids, &voids::voids(mask.view(), &images.holes, &images));
+            let labelled = extract_labelled(mask.view(), edt.view(), &runs, &options).unwrap();
+            prop_assert_eq!(&labelled, &topo);
+            let by_trait = DefaultExtractor::new(options)
+                .extract_labelled(mask.view(), edt.view(), &runs)
+                .unwrap();
+            prop_assert_eq!(&by_trait, &topo);
+            for r in 0..rows {
+                for c in 0..cols {
+                    let h = images.hole_labels[[r, c]];
+                    prop_assert_eq!(runs.hole_at(r, c), (h > 0).then(|| h as usize - 1));
+                }
+            }
         }
+    }
+
+    #[test]
+    fn a_labelling_of_another_mask_or_connectivity_is_refused() {
+        let mask = random_mask(20, 30, 0.5, 3);
+        let edt = neusoga_edt::distance_transform(mask.view());
+        let o = TopologyOptions::default();
+        let four = RunLabels::new(mask.view(), Connectivity::Four);
+        let e = extract_labelled(mask.view(), edt.view(), &four, &o).unwrap_err();
+        assert!(matches!(e, TopoError::ConnectivityMismatch { .. }), "{e}");
+        assert!(e.to_string().contains("Four"), "{e}");
+        let other = random_mask(20, 31, 0.5, 3);
+        let wrong = RunLabels::new(other.view(), o.connectivity);
+        let e = extract_labelled(mask.view(), edt.view(), &wrong, &o).unwrap_err();
+        assert!(
+            matches!(e, TopoError::ShapeMismatch { edt_cols: 31, .. }),
+            "{e}"
+        );
+        // an extractor that cannot take a labelling says so, and falls back to extract
+        struct Plain;
+        impl TopologyExtractor for Plain {
+            fn extract(
+                &self,
+                mask: ArrayView2<bool>,
+                edt: ArrayView2<f32>,
+            ) -> Result<Topology, TopoError> {
+                extract_with(mask, edt, &TopologyOptions::default())
+            }
+        }
+        assert_eq!(Plain.labelling_connectivity(), None);
+        assert_eq!(
+            Plain
+                .extract_labelled(mask.view(), edt.view(), &four)
+                .unwrap(),
+            extract_with(mask.view(), edt.view(), &o).unwrap()
+        );
     }
 
     #[test]
