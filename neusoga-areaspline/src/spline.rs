@@ -988,7 +988,9 @@ impl AreaSpline {
                                 let e = &self.edges[ei as usize];
                                 let (px, py) = (grid.x(c) - e.a[0], y - e.a[1]);
                                 let cross = e.e1 * py - e.e2 * px;
-                                if e.w.abs() == 1.0 && cross.abs() > 1e-7 * r * e.e1.hypot(e.e2) {
+                                // |cross| > 1e-7·R·|e|, squared (no libm call)
+                                let tol = 1e-14 * r * r * (e.e1 * e.e1 + e.e2 * e.e2);
+                                if e.w.abs() == 1.0 && cross * cross > tol {
                                     continue; // `orow[c]` already holds `wc == 1`
                                 }
                             }
