@@ -159,10 +159,16 @@ pub(crate) fn check_distance(
     }
     let bad = |v: &f32| !(*v >= 0.0 && *v < f32::INFINITY);
     // a flat, branch-free scan first (the common, valid case); indices only for the error
+    // on the bits: a value is bad iff its bits exceed those of f32::MAX (+∞, NaN, or any
+    // negative number), except −0.0; integer compares that vectorise
+    let bad_bits = |v: &f32| {
+        let b = v.to_bits();
+        ((b > 0x7f7f_ffff) & (b != 0x8000_0000)) as u32
+    };
     let any_bad = match d.as_slice() {
         Some(s) => s
             .chunks(4096)
-            .any(|c| c.iter().fold(false, |acc, v| acc | bad(v))),
+            .any(|c| c.iter().map(bad_bits).sum::<u32>() != 0),
         None => d.iter().any(bad),
     };
     if any_bad {

@@ -191,13 +191,32 @@ fn distance_errors_are_typed() {
             found_cols: 21
         })
     ));
-    let mut bad = brute_edt(&mask);
-    bad[[3, 4]] = f32::NAN;
-    let scene = Scene::new(mask.view()).with_distance(bad.view());
-    assert!(matches!(
-        PartSegmenter::default().segment(&scene),
-        Err(PerceptError::InvalidDistance { row: 3, col: 4, .. })
-    ));
+    // every kind of bad value is caught, at its pixel; −0.0 is a valid distance
+    for v in [
+        f32::NAN,
+        -f32::NAN,
+        f32::INFINITY,
+        f32::NEG_INFINITY,
+        -1.0,
+        -f32::MIN_POSITIVE,
+        -1e-45,
+    ] {
+        let mut bad = brute_edt(&mask);
+        bad[[3, 4]] = v;
+        let scene = Scene::new(mask.view()).with_distance(bad.view());
+        assert!(
+            matches!(
+                PartSegmenter::default().segment(&scene),
+                Err(PerceptError::InvalidDistance { row: 3, col: 4, .. })
+            ),
+            "{v}"
+        );
+    }
+    let mut ok = brute_edt(&mask);
+    ok[[0, 0]] = -0.0;
+    ok[[0, 1]] = f32::MAX;
+    let scene = Scene::new(mask.view()).with_distance(ok.view());
+    assert!(IdentitySegmenter.segment(&scene).is_ok());
     let edt = brute_edt(&mask);
     let scene = Scene::new(mask.view()).with_distance(edt.view());
     assert!(matches!(
