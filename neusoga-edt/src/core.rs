@@ -336,7 +336,11 @@ fn row_pass_in<V: Arith, O: Segments>(
     let mut x = 0usize;
     while x < n {
         if g[x] == 0 {
+            // background runs are skipped 16 pixels at a time (an OR per block vectorises)
             let mut y = x + 1;
+            while y + 16 <= n && g[y..y + 16].iter().fold(0, |a, &v| a | v) == 0 {
+                y += 16;
+            }
             while y < n && g[y] == 0 {
                 y += 1;
             }
