@@ -48,6 +48,8 @@ impl Segmenter for LeftHalf {
 fn early_geometry_equals_the_sequential_one() {
     assert!(IdentitySegmenter.keeps_mask());
     assert!(!Sequential.keeps_mask());
+    // R₀ chosen both ways: by the error budget and by a smaller core
+    let mut reasons = Vec::new();
     for o in &demo::demo_observations(192).unwrap() {
         let early = Pipeline::new(PipelineOptions::default()).run(o).unwrap();
         let seq = Pipeline::new(PipelineOptions::default())
@@ -57,6 +59,8 @@ fn early_geometry_equals_the_sequential_one() {
         assert_eq!(early.part_rings, seq.part_rings, "{}", o.source);
         assert_eq!(early.model_mask, seq.model_mask, "{}", o.source);
         assert_eq!(early.kernel, seq.kernel, "{}", o.source);
+        assert_eq!(early.model.to_json(), seq.model.to_json(), "{}", o.source);
+        reasons.push(early.kernel.reason.clone());
         assert!(early.timings.total > 0.0 && early.timings.geometry > 0.0);
         // the splines handed out (taken from the field of the chosen synthesis) are the model's
         let from_model = early.model.splines().unwrap();
@@ -66,6 +70,14 @@ fn early_geometry_equals_the_sequential_one() {
             assert_eq!(a.rings(), b.rings());
         }
     }
+    assert!(
+        reasons.iter().any(|r| r.starts_with("error budget")),
+        "{reasons:?}"
+    );
+    assert!(
+        reasons.iter().any(|r| r.starts_with("feature size")),
+        "{reasons:?}"
+    );
 }
 
 #[test]
