@@ -889,6 +889,7 @@ impl AreaSpline {
         let mut local_sq: Vec<(usize, usize, u32)> = Vec::new();
         let mut active: Vec<(u32, RowCtx, usize, usize)> = Vec::new();
         let mut todo: Vec<usize> = Vec::new();
+        let mut row_edges: Vec<u32> = Vec::new();
         let mut evaluations = 0usize;
         for (i, orow) in out.chunks_exact_mut(cols).enumerate() {
             let row = r0 + i;
@@ -899,7 +900,14 @@ impl AreaSpline {
             for v in &mut ivs {
                 v.clear();
             }
-            for &ei in &band_edges {
+            // the band's edges within `full` of the row (no box, crossing or kernel window of
+            // any other edge meets it)
+            row_edges.clear();
+            row_edges.extend(band_edges.iter().copied().filter(|&ei| {
+                let e = &self.edges[ei as usize];
+                y + full >= e.a[1] && y - full <= e.b[1]
+            }));
+            for &ei in &row_edges {
                 let e = &self.edges[ei as usize];
                 if e.e2 > 0.0 && y >= e.a[1] && y < e.b[1] {
                     cross.push((e.a[0] + e.m * (y - e.a[1]), e.w as i32));
@@ -1004,7 +1012,7 @@ impl AreaSpline {
             }
             // the row contexts of the edges (only on rows with samples to evaluate)
             ents.clear();
-            for &ei in &band_edges {
+            for &ei in &row_edges {
                 let e = &self.edges[ei as usize];
                 if e.e2 > 0.0 {
                     if let Some(ctx) = RowCtx::new(k, e, y - e.a[1]) {
