@@ -98,3 +98,20 @@ fn a_false_claim_is_caught() {
         .fold(f64::NEG_INFINITY, f64::max);
     assert!(max_x <= cols / 2.0 + 2.0, "max x {max_x} of {cols}");
 }
+
+/// The overlapping stages run inside a caller's own rayon pools too (one thread: every task runs
+/// on the caller's worker; two threads), with the same result as outside.
+#[test]
+fn runs_inside_a_callers_pool() {
+    let o = &demo::demo_observations(128).unwrap()[0];
+    let outside = Pipeline::new(PipelineOptions::default()).run(o).unwrap();
+    for threads in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let inside = pool.install(|| Pipeline::new(PipelineOptions::default()).run(o).unwrap());
+        assert_eq!(inside.model.to_json(), outside.model.to_json(), "{threads}");
+        assert_eq!(inside.model_mask, outside.model_mask, "{threads}");
+    }
+}
