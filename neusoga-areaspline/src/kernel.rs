@@ -14,7 +14,7 @@ pub(crate) struct Bspline1 {
     pub degree: usize,
     pub h: f64,
     pub radius: f64,
-    inv_h: f64,
+    pub inv_h: f64,
     /// `coef[j][k]`: coefficient of `u^k` of the cardinal B-spline `N_d(j + u)` (so `B = N/h`).
     coef: Vec<Vec<f64>>,
     /// `cdf[j][k]`: coefficient of `u^k` of `C(k_j + h u) − C(k_j)`.
@@ -216,13 +216,15 @@ impl Bspline1 {
     /// Index of the knot interval containing `s` (clamped to `0..=d`).
     #[inline]
     pub fn piece(&self, s: f64) -> usize {
-        let j = ((s + self.radius) * self.inv_h).floor();
-        if j <= 0.0 {
+        // ⌊t⌋ clamped to 0..=d without a libm `floor` (the baseline x86-64 target has no
+        // rounding instruction): on [1, d) the truncating cast is the floor; NaN gives 0
+        let t = (s + self.radius) * self.inv_h;
+        if !(t >= 1.0) {
             0
-        } else if j >= self.degree as f64 {
+        } else if t >= self.degree as f64 {
             self.degree
         } else {
-            j as usize
+            t as usize
         }
     }
 
@@ -278,6 +280,21 @@ impl Bspline1 {
             1.0
         } else {
             self.c_in(self.piece(s), s)
+        }
+    }
+
+    /// [`Bspline1::c`] for a degree `D` known at compile time (`D == self.degree`; `D == 0`:
+    /// any degree): the same arithmetic in the same order.
+    #[inline(always)]
+    pub fn c_fixed<const D: usize>(&self, s: f64) -> f64 {
+        if D == 0 {
+            self.c(s)
+        } else if s <= -self.radius {
+            0.0
+        } else if s >= self.radius {
+            1.0
+        } else {
+            self.c_in_fixed::<D>(self.piece(s), s)
         }
     }
 

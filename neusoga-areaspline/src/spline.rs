@@ -93,6 +93,18 @@ impl RowCtx {
     /// edge's y-range does not meet `(p₂ − R, p₂ + R)`.
     #[inline]
     pub fn new(k: &Bspline1, e: &Edge, beta: f64) -> Option<RowCtx> {
+        match k.degree {
+            1 => Self::new_in::<1>(k, e, beta),
+            2 => Self::new_in::<2>(k, e, beta),
+            3 => Self::new_in::<3>(k, e, beta),
+            4 => Self::new_in::<4>(k, e, beta),
+            _ => Self::new_in::<0>(k, e, beta),
+        }
+    }
+
+    /// [`RowCtx::new`] with the degree `D` as a constant (`D == 0`: any degree).
+    #[inline(always)]
+    fn new_in<const D: usize>(k: &Bspline1, e: &Edge, beta: f64) -> Option<RowCtx> {
         let r = k.radius;
         let sl = (beta - e.e2).max(-r);
         let sr = beta.min(r);
@@ -104,7 +116,7 @@ impl RowCtx {
             sr,
             dl: beta - sl,
             dx_win: e.m * (sr - sl),
-            far: -(k.c(sr) - k.c(sl)),
+            far: -(k.c_fixed::<D>(sr) - k.c_fixed::<D>(sl)),
         })
     }
 
@@ -166,9 +178,9 @@ impl RowCtx {
             let s_r = s_at(r);
             let s_l = s_at(-r);
             if m > 0.0 {
-                (s_l, s_r, -(k.c(sr) - k.c(s_r)))
+                (s_l, s_r, -(k.c_fixed::<D>(sr) - k.c_fixed::<D>(s_r)))
             } else {
-                (s_r, s_l, -(k.c(s_r) - k.c(sl)))
+                (s_r, s_l, -(k.c_fixed::<D>(s_r) - k.c_fixed::<D>(sl)))
             }
         };
         if !(lo < hi) {
@@ -375,7 +387,8 @@ impl EdgeIndex {
         if nb == 0 || y.is_nan() {
             return &[];
         }
-        let b = ((y - self.y0) * self.inv_bh).floor();
+        // ⌊t⌋ without a libm call: negative t (not −0) is below the first bin
+        let b = (y - self.y0) * self.inv_bh;
         if b < 0.0 {
             &[]
         } else if b >= nb as f64 {
@@ -841,12 +854,8 @@ impl AreaSpline {
         let full = full_width(r);
         let cols = grid.cols;
         let col_range = |x_lo: f64, x_hi: f64| -> (usize, usize) {
-            let c0 = ((x_lo - grid.x0) / grid.dx).ceil().max(0.0);
-            let c1 = ((x_hi - grid.x0) / grid.dx).floor() + 1.0;
-            let (c0, c1) = (
-                c0.min(cols as f64) as usize,
-                c1.clamp(0.0, cols as f64) as usize,
-            );
+            let c0 = ceil_index((x_lo - grid.x0) / grid.dx, cols);
+            let c1 = floor_index_after((x_hi - grid.x0) / grid.dx, cols);
             (c0.min(c1), c1)
         };
         // the columns whose box of half-widths (hx, hy) at row y meets edge e (closed:
@@ -929,8 +938,7 @@ impl AreaSpline {
             spans.push((0, 0));
             let mut w = 0i32;
             for &(xc, wi) in &cross {
-                let mut c =
-                    (((xc - grid.x0) / grid.dx).floor() + 1.0).clamp(0.0, cols as f64) as usize;
+                let mut c = floor_index_after((xc - grid.x0) / grid.dx, cols);
                 while c > 0 && grid.x(c - 1) > xc {
                     c -= 1;
                 }
@@ -1169,6 +1177,34 @@ impl AreaSpline {
     }
 }
 
+/// `⌈v⌉` clamped to `0..=hi` (NaN: 0), without a libm call (the baseline x86-64 target has
+/// no rounding instruction; `floor` and `ceil` are function calls there).
+#[inline(always)]
+fn ceil_index(v: f64, hi: usize) -> usize {
+    if !(v > 0.0) {
+        0
+    } else if v >= hi as f64 {
+        hi
+    } else {
+        // 0 < v < hi: the truncating cast is ⌊v⌋
+        let t = v as usize;
+        t + usize::from((t as f64) < v)
+    }
+}
+
+/// `⌊v⌋ + 1` clamped to `0..=hi` (NaN: 0), without a libm call: the first column strictly
+/// right of `v` in column units.
+#[inline(always)]
+fn floor_index_after(v: f64, hi: usize) -> usize {
+    if !(v >= 0.0) {
+        0
+    } else if v >= hi as f64 - 1.0 {
+        hi
+    } else {
+        v as usize + 1
+    }
+}
+
 /// `r` with the safety margin of the decided-box test (so that rounding cannot shrink a box).
 #[inline]
 fn full_width(r: f64) -> f64 {
@@ -1258,11 +1294,12 @@ fn intersect_into(x: &[(usize, usize)], y: &[(usize, usize)], out: &mut Vec<(usi
 /// true … true) holds, starting the search from the estimate `est`; `cols` if none.
 #[inline]
 fn first_col(cols: usize, est: f64, pred: impl Fn(usize) -> bool) -> usize {
-    let mut c = if est.is_nan() {
-        0
-    } else {
-        est.ceil().clamp(0.0, cols as f64) as usize
-    };
+    let mut c = ceil_index(est, cols);
+    // the estimate is almost always right: check it before searching (the search loops are
+    // vectorised by the compiler, with a high start-up cost)
+    if c < cols && pred(c) && (c == 0 || !pred(c - 1)) {
+        return c;
+    }
     while c > 0 && pred(c - 1) {
         c -= 1;
     }
@@ -1363,6 +1400,73 @@ pub fn sample_field<F: Field + Sync + ?Sized>(
 mod tests {
     use super::*;
 
+    /// Values around every kind of boundary: integers, their neighbours, ±0, ±∞, NaN, huge.
+    fn awkward_values() -> Vec<f64> {
+        let mut v = vec![
+            0.0,
+            -0.0,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+            1e300,
+            -1e300,
+        ];
+        for i in -3..=12 {
+            let x = i as f64;
+            v.extend([x, x + 0.5, x + 1e-12, x - 1e-12, x.next_up(), x.next_down()]);
+        }
+        v
+    }
+
+    /// The libm-free roundings are the libm expressions they replace, for every kind of value.
+    #[test]
+    fn index_roundings_equal_libm() {
+        for hi in [0usize, 1, 2, 7, 10] {
+            for v in awkward_values() {
+                let reference = if v.is_nan() {
+                    0
+                } else {
+                    v.ceil().clamp(0.0, hi as f64) as usize
+                };
+                assert_eq!(ceil_index(v, hi), reference, "ceil {v} {hi}");
+                let reference = (v.floor() + 1.0).clamp(0.0, hi as f64) as usize;
+                assert_eq!(floor_index_after(v, hi), reference, "floor {v} {hi}");
+            }
+        }
+    }
+
+    /// The libm-free knot interval is the floor-based one.
+    #[test]
+    fn piece_equals_the_floor_definition() {
+        for d in 0..=4usize {
+            for h in [0.3, 1.0, 1.7] {
+                let k = Bspline1::new(d, h);
+                let r = k.radius;
+                let mut values = awkward_values();
+                values.extend((-40..=40).map(|i| i as f64 * 0.1 * r));
+                values.extend((0..=d + 1).flat_map(|j| {
+                    let kj = -r + j as f64 * h;
+                    [kj, kj.next_up(), kj.next_down()]
+                }));
+                for s in values {
+                    let j = ((s + r) * k.inv_h).floor();
+                    let reference = if j <= 0.0 {
+                        0
+                    } else if j >= d as f64 {
+                        d
+                    } else {
+                        j as usize
+                    };
+                    assert_eq!(k.piece(s), reference, "d={d} h={h} s={s}");
+                }
+            }
+        }
+    }
+
     /// The degree-specialised edge evaluation is the dynamic one, bit for bit.
     #[test]
     fn specialised_degrees_equal_the_generic_evaluation() {
@@ -1382,6 +1486,8 @@ mod tests {
                         let Some(ctx) = RowCtx::new(&k, &e, beta) else {
                             continue;
                         };
+                        let generic = RowCtx::new_in::<0>(&k, &e, beta).unwrap();
+                        assert_eq!(ctx.far.to_bits(), generic.far.to_bits(), "d={d} h={h}");
                         for j in 0..40 {
                             let alpha =
                                 -2.0 * r - 8.0 + (12.0 + 4.0 * r) * (j as f64 + 0.21) / 40.0;
