@@ -224,7 +224,7 @@ impl Bspline1 {
         } else if t >= self.degree as f64 {
             self.degree
         } else {
-            t as usize
+            t as i32 as usize // 1 ≤ t < d ≤ MAX_DEGREE
         }
     }
 

@@ -1177,6 +1177,9 @@ impl AreaSpline {
     }
 }
 
+/// 2⁵²: from here on every `f64` is an integer.
+const TWO_52: f64 = 4_503_599_627_370_496.0;
+
 /// `⌈v⌉` clamped to `0..=hi` (NaN: 0), without a libm call (the baseline x86-64 target has
 /// no rounding instruction; `floor` and `ceil` are function calls there).
 #[inline(always)]
@@ -1186,9 +1189,14 @@ fn ceil_index(v: f64, hi: usize) -> usize {
     } else if v >= hi as f64 {
         hi
     } else {
-        // 0 < v < hi: the truncating cast is ⌊v⌋
-        let t = v as usize;
-        t + usize::from((t as f64) < v)
+        // 0 < v < hi: the truncating cast is ⌊v⌋ (through i64, one instruction each way,
+        // below 2⁵² where every such v is not yet an integer)
+        if v < TWO_52 {
+            let t = v as i64;
+            (t + i64::from((t as f64) < v)) as usize
+        } else {
+            v as usize
+        }
     }
 }
 
@@ -1200,8 +1208,10 @@ fn floor_index_after(v: f64, hi: usize) -> usize {
         0
     } else if v >= hi as f64 - 1.0 {
         hi
+    } else if v < TWO_52 {
+        v as i64 as usize + 1
     } else {
-        v as usize + 1
+        (v + 1.0) as usize // an integer already; the sum rounded as `⌊v⌋ + 1.0` rounds
     }
 }
 
@@ -1425,8 +1435,10 @@ mod tests {
     /// The libm-free roundings are the libm expressions they replace, for every kind of value.
     #[test]
     fn index_roundings_equal_libm() {
-        for hi in [0usize, 1, 2, 7, 10] {
-            for v in awkward_values() {
+        for hi in [0usize, 1, 2, 7, 10, 1 << 60] {
+            let mut values = awkward_values();
+            values.extend([TWO_52, TWO_52 + 1.0, TWO_52 - 0.5, 2.0 * TWO_52 + 2.0, 1e17]);
+            for v in values {
                 let reference = if v.is_nan() {
                     0
                 } else {
