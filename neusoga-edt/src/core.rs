@@ -65,75 +65,96 @@ enum Mode {
 }
 
 /// Number type of the envelope: squared distances and the division-free hidden-parabola test.
+///
+/// The envelope stack stores one *key* per candidate column `i` of height `f_i`: in the integer
+/// modes `a_i = f_i + i²` (then the parabolas' intersections are `(a_v − a_u) / 2(v − u)` and the
+/// hidden test needs two products instead of five, with the same integer value), in the float
+/// mode `f_i` itself (the test keeps its original rounding).
 trait Arith: Copy + PartialOrd + Default {
-    /// The height `g²·wr` of the parabola of a column at vertical distance `g`.
-    fn height(g: u32, p: &Params) -> Self;
+    /// The key of the parabola of column `i` at vertical distance `g` (height `g²·wr`).
+    fn key(i: i64, g: u32, p: &Params) -> Self;
+    /// The key of the virtual background candidate at column `i` (height 0).
+    fn zero_key(i: i64) -> Self;
     /// Whether the parabola of `v` is nowhere strictly below both neighbours `u < v < w` on the
     /// lower envelope of `x ↦ wc·(x − i)² + f_i` (its intersection with `u` is not left of its
-    /// intersection with `w`): `f_v(w−u) − f_u(w−v) − f_w(v−u) − wc(v−u)(w−v)(w−u) ≥ 0`.
-    fn hidden(u: i64, fu: Self, v: i64, fv: Self, w: i64, fw: Self, p: &Params) -> bool;
+    /// intersection with `w`): `f_v(w−u) − f_u(w−v) − f_w(v−u) − wc(v−u)(w−v)(w−u) ≥ 0`,
+    /// from the keys.
+    fn hidden(u: i64, ku: Self, v: i64, kv: Self, w: i64, kw: Self, p: &Params) -> bool;
     /// The first integer `x` at which the parabola of `v` is not above that of `u < v`:
-    /// `⌈(f_v − f_u + wc(v−u)(v+u)) / (2wc(v−u))⌉`, clamped to `[lo, hi]`.
-    fn boundary(u: i64, fu: Self, v: i64, fv: Self, p: &Params, lo: i64, hi: i64) -> i64;
-    /// The value as `f64`.
-    fn to_f64(self) -> f64;
+    /// `⌈(f_v − f_u + wc(v−u)(v+u)) / (2wc(v−u))⌉`, clamped to `[lo, hi]`, from the keys.
+    fn boundary(u: i64, ku: Self, v: i64, kv: Self, p: &Params, lo: i64, hi: i64) -> i64;
+    /// The height `f_i` of the candidate at column `i` with key `k`, as `f64`.
+    fn height_f64(i: i64, k: Self) -> f64;
 }
 
 impl Arith for i64 {
     #[inline(always)]
-    fn height(g: u32, _p: &Params) -> Self {
+    fn key(i: i64, g: u32, _p: &Params) -> Self {
         let g = g as i64;
-        g * g
+        g * g + i * i
     }
     #[inline(always)]
-    fn hidden(u: i64, fu: Self, v: i64, fv: Self, w: i64, fw: Self, _p: &Params) -> bool {
-        let (vu, wv, wu) = (v - u, w - v, w - u);
-        fv * wu - fu * wv - fw * vu - vu * wv * wu >= 0
+    fn zero_key(i: i64) -> Self {
+        i * i
     }
     #[inline(always)]
-    fn boundary(u: i64, fu: Self, v: i64, fv: Self, _p: &Params, lo: i64, hi: i64) -> i64 {
-        let num = fv - fu + (v - u) * (v + u);
+    fn hidden(u: i64, ku: Self, v: i64, kv: Self, w: i64, kw: Self, _p: &Params) -> bool {
+        // (a_v − a_u)(w − v) − (a_w − a_v)(v − u) equals the five-product form exactly; with
+        // extents below 2²⁰ every key is below 2⁴² and every product below 2⁶²
+        (kv - ku) * (w - v) >= (kw - kv) * (v - u)
+    }
+    #[inline(always)]
+    fn boundary(u: i64, ku: Self, v: i64, kv: Self, _p: &Params, lo: i64, hi: i64) -> i64 {
+        let num = kv - ku;
         let den = 2 * (v - u);
         // Ceiling division for den > 0.
         let t = -((-num).div_euclid(den));
         t.clamp(lo, hi)
     }
     #[inline(always)]
-    fn to_f64(self) -> f64 {
-        self as f64
+    fn height_f64(i: i64, k: Self) -> f64 {
+        (k - i * i) as f64
     }
 }
 
 impl Arith for i128 {
     #[inline(always)]
-    fn height(g: u32, _p: &Params) -> Self {
-        let g = g as i128;
-        g * g
+    fn key(i: i64, g: u32, _p: &Params) -> Self {
+        let (g, i) = (g as i128, i as i128);
+        g * g + i * i
     }
     #[inline(always)]
-    fn hidden(u: i64, fu: Self, v: i64, fv: Self, w: i64, fw: Self, _p: &Params) -> bool {
-        let (vu, wv, wu) = ((v - u) as i128, (w - v) as i128, (w - u) as i128);
-        fv * wu - fu * wv - fw * vu - vu * wv * wu >= 0
+    fn zero_key(i: i64) -> Self {
+        let i = i as i128;
+        i * i
     }
     #[inline(always)]
-    fn boundary(u: i64, fu: Self, v: i64, fv: Self, _p: &Params, lo: i64, hi: i64) -> i64 {
-        let (u, v) = (u as i128, v as i128);
-        let num = fv - fu + (v - u) * (v + u);
-        let den = 2 * (v - u);
+    fn hidden(u: i64, ku: Self, v: i64, kv: Self, w: i64, kw: Self, _p: &Params) -> bool {
+        (kv - ku) * (w - v) as i128 >= (kw - kv) * (v - u) as i128
+    }
+    #[inline(always)]
+    fn boundary(u: i64, ku: Self, v: i64, kv: Self, _p: &Params, lo: i64, hi: i64) -> i64 {
+        let num = kv - ku;
+        let den = 2 * (v - u) as i128;
         let t = -((-num).div_euclid(den));
         t.clamp(lo as i128, hi as i128) as i64
     }
     #[inline(always)]
-    fn to_f64(self) -> f64 {
-        self as f64
+    fn height_f64(i: i64, k: Self) -> f64 {
+        let i = i as i128;
+        (k - i * i) as f64
     }
 }
 
 impl Arith for f64 {
     #[inline(always)]
-    fn height(g: u32, p: &Params) -> Self {
+    fn key(_i: i64, g: u32, p: &Params) -> Self {
         let g = g as f64;
         g * g * p.wr
+    }
+    #[inline(always)]
+    fn zero_key(_i: i64) -> Self {
+        0.0
     }
     #[inline(always)]
     fn hidden(u: i64, fu: Self, v: i64, fv: Self, w: i64, fw: Self, p: &Params) -> bool {
@@ -158,8 +179,8 @@ impl Arith for f64 {
         }
     }
     #[inline(always)]
-    fn to_f64(self) -> f64 {
-        self
+    fn height_f64(_i: i64, k: Self) -> f64 {
+        k
     }
 }
 
@@ -356,15 +377,15 @@ fn row_pass_in<V: Arith, O: Segments>(
         let (ai, bi) = (a as i64, b as i64);
         let mut len = 0usize;
         if a > 0 || p.outside {
-            push(s, f, &mut len, ai - 1, V::default(), p);
+            push(s, f, &mut len, ai - 1, V::zero_key(ai - 1), p);
         }
         for (u, &gu) in (a..b).zip(&g[a..b]) {
             if gu < BIG {
-                push(s, f, &mut len, u as i64, V::height(gu, p), p);
+                push(s, f, &mut len, u as i64, V::key(u as i64, gu, p), p);
             }
         }
         if b < n || p.outside {
-            push(s, f, &mut len, bi, V::default(), p);
+            push(s, f, &mut len, bi, V::zero_key(bi), p);
         }
         if len == 0 {
             out.none(a, b);
@@ -378,7 +399,12 @@ fn row_pass_in<V: Arith, O: Segments>(
                     bi
                 };
                 if end > start {
-                    out.segment(start as usize, end as usize, s[k], f[k].to_f64());
+                    out.segment(
+                        start as usize,
+                        end as usize,
+                        s[k],
+                        V::height_f64(s[k], f[k]),
+                    );
                     start = end;
                 }
             }
