@@ -735,6 +735,16 @@ impl AreaSpline {
     /// evaluated. Samples within `10⁻⁷ R` of the edge's line (ties, `G = 1/2` exactly) are
     /// evaluated.
     ///
+    /// At `level = 1/2`, when two to eight edges meet the support square, a fifth rule (the
+    /// separation rule) generalises the fourth: if a line at a distance of more than `10⁻⁷ R`
+    /// from the sample leaves the sample on one side and every edge's part inside the square
+    /// on the other (the candidate line is perpendicular to the direction to the nearest such
+    /// part), the winding number is constant on the sample's side, and the other side is a
+    /// half-plane not containing the sample, which carries less than half of the mass: again
+    /// `G ≥ 1/2` iff the winding number at the sample is 1. Near a polygonal approximation of a
+    /// smooth curve only the samples on the concave side within the sagitta of the arc in the
+    /// square, and those near sharp corners, remain to be evaluated.
+    ///
     /// The work is done row by row on sorted interval lists (winding spans, the unions of the
     /// boxes' Minkowski sums with the edges): no per-sample scratch array and no `f64`
     /// raster; the cost is `O(Σ_e (|Δy| + 2R))` list entries plus the evaluations.
@@ -898,6 +908,7 @@ impl AreaSpline {
         let mut local_sq: Vec<(usize, usize, u32)> = Vec::new();
         let mut active: Vec<(u32, RowCtx, usize, usize)> = Vec::new();
         let mut todo: Vec<usize> = Vec::new();
+        let mut hits: Vec<u32> = Vec::new();
         let mut row_edges: Vec<u32> = Vec::new();
         let mut evaluations = 0usize;
         for (i, orow) in out.chunks_exact_mut(cols).enumerate() {
@@ -977,30 +988,39 @@ impl AreaSpline {
             if near.is_empty() {
                 continue;
             }
-            // the near samples the half-plane rule does not decide (the squares sorted by start
-            // column, a sweep over the disjoint ascending near intervals)
+            // the near samples the half-plane and separation rules do not decide (the squares
+            // sorted by start column, a sweep over the disjoint ascending near intervals with
+            // the set of squares covering the column)
             squares.sort_unstable_by_key(|q| q.0);
             todo.clear();
             {
                 local_sq.clear();
                 let (mut qi, mut si) = (0usize, 0usize);
+                // the smallest end column in `local_sq`
+                let mut next_end = usize::MAX;
                 for &(n0, n1) in &near {
-                    local_sq.retain(|q| q.1 > n0);
-                    while qi < squares.len() && squares[qi].0 < n1 {
-                        if squares[qi].1 > n0 {
-                            local_sq.push(squares[qi]);
-                        }
-                        qi += 1;
-                    }
                     for c in n0..n1 {
+                        if next_end <= c {
+                            local_sq.retain(|q| q.1 > c);
+                            next_end = local_sq.iter().map(|q| q.1).min().unwrap_or(usize::MAX);
+                        }
+                        while qi < squares.len() && squares[qi].0 <= c {
+                            let q = squares[qi];
+                            if q.1 > c {
+                                local_sq.push(q);
+                                next_end = next_end.min(q.1);
+                            }
+                            qi += 1;
+                        }
                         while si + 1 < spans.len() && spans[si + 1].0 <= c {
                             si += 1;
                         }
                         let wc = spans[si].1;
                         if half_plane && wc as u32 <= 1 {
-                            // exactly one edge meets the support square: the half-plane rule
-                            let mut hits = local_sq.iter().filter(|q| q.0 <= c && c < q.1);
-                            if let (Some(&(_, _, ei)), None) = (hits.next(), hits.next()) {
+                            hits.clear();
+                            hits.extend(local_sq.iter().map(|q| q.2).take(MAX_SEPARATED + 1));
+                            if let [ei] = hits[..] {
+                                // exactly one edge meets the support square: the half-plane rule
                                 let e = &self.edges[ei as usize];
                                 let (px, py) = (grid.x(c) - e.a[0], y - e.a[1]);
                                 let cross = e.e1 * py - e.e2 * px;
@@ -1009,6 +1029,12 @@ impl AreaSpline {
                                 if e.w.abs() == 1.0 && cross * cross > tol {
                                     continue; // `orow[c]` already holds `wc == 1`
                                 }
+                            } else if hits.len() <= MAX_SEPARATED
+                                && self.separated(&hits, grid.x(c), y, full, 1e-7 * r)
+                            {
+                                // a line separates the sample from every edge in its support
+                                // square: the separation rule
+                                continue;
                             }
                         }
                         todo.push(c);
@@ -1089,6 +1115,80 @@ impl AreaSpline {
             }
         }
         Some(evaluations)
+    }
+
+    /// Whether the parts inside the closed square of half-width `half` around `(px, py)` of
+    /// the edges `hits` (each of multiplicity ±1) lie in a closed half-plane at a distance of
+    /// more than `tol` from the point: the separation rule of [`AreaSpline::sample_mask`].
+    ///
+    /// The edges are clipped to the square; the candidate line is perpendicular to the
+    /// direction from the point to the nearest clipped point, and every clipped end point must
+    /// lie beyond it (the clipped segments are convex combinations of their ends).
+    fn separated(&self, hits: &[u32], px: f64, py: f64, half: f64, tol: f64) -> bool {
+        let mut ends = [(0.0f64, 0.0f64); 2 * MAX_SEPARATED];
+        let mut n = 0;
+        let mut best = (f64::INFINITY, 0.0, 0.0);
+        for &ei in hits {
+            let e = &self.edges[ei as usize];
+            if e.w.abs() != 1.0 {
+                return false;
+            }
+            // Liang–Barsky: a + t (b − a), t ∈ [t0, t1], relative to the point
+            let (ax, ay) = (e.a[0] - px, e.a[1] - py);
+            let (t0, t1) = {
+                let (mut t0, mut t1) = (0.0f64, 1.0f64);
+                for (pk, qk) in [
+                    (-e.e1, ax + half),
+                    (e.e1, half - ax),
+                    (-e.e2, ay + half),
+                    (e.e2, half - ay),
+                ] {
+                    if pk == 0.0 {
+                        if qk < 0.0 {
+                            t1 = -1.0; // parallel to this side and outside it
+                        }
+                    } else {
+                        let t = qk / pk;
+                        if pk < 0.0 {
+                            t0 = t0.max(t);
+                        } else {
+                            t1 = t1.min(t);
+                        }
+                    }
+                }
+                (t0, t1)
+            };
+            if !(t0 <= t1) {
+                continue; // the coverage was conservative: this edge misses the square
+            }
+            let (x0, y0) = (ax + t0 * e.e1, ay + t0 * e.e2);
+            let (x1, y1) = (ax + t1 * e.e1, ay + t1 * e.e2);
+            ends[n] = (x0, y0);
+            ends[n + 1] = (x1, y1);
+            n += 2;
+            // the nearest point of the clipped segment to the sample (the origin)
+            let (dx, dy) = (x1 - x0, y1 - y0);
+            let len2 = dx * dx + dy * dy;
+            let t = if len2 > 0.0 {
+                (-(x0 * dx + y0 * dy) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let (qx, qy) = (x0 + t * dx, y0 + t * dy);
+            let d2 = qx * qx + qy * qy;
+            if d2 < best.0 {
+                best = (d2, qx, qy);
+            }
+        }
+        if n == 0 {
+            return false;
+        }
+        let d = best.0.sqrt();
+        if !(d > tol) {
+            return false; // on or next to an edge: a tie is possible
+        }
+        let (ux, uy) = (best.1 / d, best.2 / d);
+        ends[..n].iter().all(|&(x, y)| x * ux + y * uy > tol)
     }
 
     /// [`AreaSpline::sample`] plus counters of the work done.
@@ -1214,6 +1314,10 @@ fn floor_index_after(v: f64, hi: usize) -> usize {
         (v + 1.0) as usize // an integer already; the sum rounded as `⌊v⌋ + 1.0` rounds
     }
 }
+
+/// The most edges the separation rule of [`AreaSpline::sample_mask`] looks at around one
+/// sample (more: the sample is evaluated).
+const MAX_SEPARATED: usize = 8;
 
 /// `r` with the safety margin of the decided-box test (so that rounding cannot shrink a box).
 #[inline]

@@ -151,3 +151,27 @@ fn overlapping_rings_fall_back_to_the_raster() {
         check(vec![sq(4.0, 4.0), sq(14.0, 14.0)], 3, 1.0, &grid, level);
     }
 }
+
+#[test]
+fn the_separation_rule_decides_samples_near_vertices() {
+    // a 96-gon disc and a 96-gon hole: every support square near the boundary meets two or
+    // three short edges, so the half-plane rule rarely applies; a line separates each sample
+    // from those edges except within the arcs' sagitta on their concave side
+    let disc = |cx: f64, cy: f64, r: f64, outer: bool| {
+        let radii = vec![r; 96];
+        star(cx, cy, &radii, outer)
+    };
+    let rings = vec![disc(64.0, 64.0, 48.0, true), disc(64.0, 64.0, 20.0, false)];
+    let spline = AreaSpline::new(rings, Kernel::from_radius(3, 2.0).unwrap()).unwrap();
+    let grid = Grid::pixel_centers(128, 128);
+    let (at_half, half) = spline.sample_mask_with_stats(&grid, 0.5).unwrap();
+    let (_, near_half) = spline.sample_mask_with_stats(&grid, 0.5 + 1e-9).unwrap();
+    let raster = spline.sample(&grid).unwrap();
+    assert_eq!(at_half, raster.mapv(|g| g >= 0.5));
+    assert!(
+        half.direct_evaluations * 4 < near_half.direct_evaluations,
+        "{} vs {}",
+        half.direct_evaluations,
+        near_half.direct_evaluations
+    );
+}
