@@ -960,9 +960,12 @@ impl AreaSpline {
                 spans.push((c, w));
             }
             spans.push((cols, 0));
+            // (`out` starts false: only the spans inside need writing)
             for s in spans.windows(2) {
                 let ((c0, w), (c1, _)) = (s[0], s[1]);
-                orow[c0.min(c1)..c1].fill(w == 1);
+                if w == 1 {
+                    orow[c0.min(c1)..c1].fill(true);
+                }
             }
             // near: the intersection of the three unions
             for (b, v) in ivs.iter_mut().enumerate() {
@@ -1044,11 +1047,14 @@ impl AreaSpline {
             if todo.is_empty() {
                 continue;
             }
-            // the row contexts of the edges (only on rows with samples to evaluate)
+            // the row contexts of the edges (only on rows with samples to evaluate, and not for
+            // the edges at least R right of the last one: they add nothing to any of them)
+            let (c_min, c_max) = (todo[0], todo[todo.len() - 1]);
+            let x_right = grid.x(c_max) + full;
             ents.clear();
             for &ei in &row_edges {
                 let e = &self.edges[ei as usize];
-                if e.e2 > 0.0 {
+                if e.e2 > 0.0 && e.xmin <= x_right {
                     if let Some(ctx) = RowCtx::new(k, e, y - e.a[1]) {
                         let (c_lo, c_far) = row_columns(k, e, grid, &ctx);
                         ents.push((ei, ctx, c_lo, c_far));
@@ -1080,7 +1086,8 @@ impl AreaSpline {
             }
             // the samples to evaluate, left to right, with the edge contexts that overlap them
             // (a sweep: contexts sorted by their first column, samples ascending)
-            ents.retain(|t| t.2 < t.3);
+            // (only the contexts that overlap a sample to evaluate)
+            ents.retain(|t| t.2 < t.3 && t.2 <= c_max && t.3 > c_min);
             ents.sort_by_key(|t| t.2);
             active.clear();
             let (mut ti, mut gi) = (0usize, 0usize);
