@@ -454,7 +454,8 @@ pub struct AreaSpline {
     kernel: Kernel,
     rings: Vec<Vec<Point2<f64>>>,
     edges: Vec<Edge>,
-    index: EdgeIndex,
+    /// Built on the first point evaluation (rasters and masks do not need it).
+    index: std::sync::OnceLock<EdgeIndex>,
     area: f64,
     centroid: Option<Point2<f64>>,
 }
@@ -550,7 +551,6 @@ impl AreaSpline {
     }
 
     fn from_parts(kernel: Kernel, rings: Vec<Vec<Point2<f64>>>, edges: Vec<Edge>) -> AreaSpline {
-        let index = EdgeIndex::build(&edges, kernel.radius());
         // Area and centroid from the merged edge multiset, relative to a reference point.
         let (area, centroid) = if edges.is_empty() {
             (0.0, None)
@@ -587,7 +587,7 @@ impl AreaSpline {
             kernel,
             rings,
             edges,
-            index,
+            index: std::sync::OnceLock::new(),
             area,
             centroid,
         }
@@ -1277,7 +1277,10 @@ impl AreaSpline {
     /// Sum over the candidate edges at `p` of `f(edge, α, β)`.
     #[inline]
     fn for_candidates(&self, p: Point2<f64>, mut f: impl FnMut(&Edge, f64, f64)) {
-        for &i in self.index.candidates(p.y) {
+        let index = self
+            .index
+            .get_or_init(|| EdgeIndex::build(&self.edges, self.kernel.radius()));
+        for &i in index.candidates(p.y) {
             let e = &self.edges[i as usize];
             f(e, p.x - e.a[0], p.y - e.a[1]);
         }
