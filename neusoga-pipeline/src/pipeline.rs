@@ -65,6 +65,7 @@ use ndarray::Array2;
 use neusoga_areaspline::{
     AreaSpline, Composition, Grid, ImageSize, Kernel, Model, ModelField, ModelPart, LEVEL,
 };
+use neusoga_edt::EdtOptions;
 use neusoga_percept::{IdentitySegmenter, Prompt, Scene, Segmentation, Segmenter};
 use neusoga_scalespace::{GeomError, GeometryOptions, MaskGeometry, PartitionGeometry};
 use neusoga_topo::{
@@ -250,6 +251,9 @@ pub enum PipelineError {
         /// Object pixels.
         pixels: usize,
     },
+    /// Stage E failed.
+    #[error("distance transform failed: {0}")]
+    Edt(#[from] neusoga_edt::EdtError),
     /// Stage T failed.
     #[error("topology stage failed: {0}")]
     Topology(#[from] neusoga_topo::TopoError),
@@ -373,7 +377,9 @@ pub struct Abstraction {
     pub mask: Array2<bool>,
     /// The observation's RGB image, when it has one (panel 1 of `stages.png`, SAM's input).
     pub image: Option<image::RgbImage>,
-    /// EDT of the mask (px).
+    /// EDT of the mask (px): the distance of each object pixel to the nearest background pixel
+    /// of the image; for a mask without background (the object fills the canvas), to the
+    /// outside of the image (then the border is the object's boundary, as in stage G).
     pub edt: Array2<f32>,
     /// Stage T.
     pub topology: Topology,
@@ -635,6 +641,13 @@ impl Pipeline {
         timings: &mut Timings,
     ) -> Result<(Array2<f32>, Topology, Segmentation), PipelineError> {
         let mask = &obs.mask;
+        // A mask without background (the object fills the canvas) gets its distances to the
+        // outside of the image, whose border is then the object's boundary, as stage G closes
+        // shapes at the border; otherwise every distance would be +∞ (no core, and a distance
+        // array no segmenter accepts). `any` stops at the first background pixel.
+        let edt_options =
+            EdtOptions::default().with_outside_is_background(!mask.iter().any(|&b| !b));
+        let transform = move || neusoga_edt::distance_transform_with(mask.view(), &edt_options);
         // EDT, and beside it (on this thread, which would otherwise wait for rayon's workers)
         // the labelling, when the extractor can take one computed beforehand.
         let t = Instant::now();
@@ -643,14 +656,17 @@ impl Pipeline {
         let labels = rayon::in_place_scope(|s| {
             let (edt, edt_ms) = (&mut edt, &mut edt_ms);
             s.spawn(move |_| {
-                *edt = Some(neusoga_edt::distance_transform(mask.view()));
+                *edt = Some(transform());
                 *edt_ms = ms(t);
             });
             let conn = self.extractor.labelling_connectivity()?;
             let t_l = Instant::now();
             Some((RunLabels::new(mask.view(), conn), ms(t_l)))
         });
-        let edt = edt.unwrap_or_else(|| neusoga_edt::distance_transform(mask.view()));
+        let edt = match edt {
+            Some(e) => e?,
+            None => transform()?,
+        };
         timings.edt = edt_ms;
 
         // Topology (the labelling counts here, although it ran beside the EDT).

@@ -241,3 +241,36 @@ fn coco_chair_and_bicycle() {
         assert!(o.betti_ok, "{}: Betti numbers differ", o.name);
     }
 }
+
+#[test]
+fn a_mask_without_background_is_the_whole_canvas() {
+    // the object fills the canvas: its boundary is the image border (distances to the outside,
+    // as stage G closes shapes at the border), one component, no hole, one finite core
+    for (rows, cols) in [(1, 1), (2, 2), (8, 8), (64, 64), (40, 90)] {
+        let obs = Observation {
+            mask: ndarray::Array2::from_elem((rows, cols), true),
+            image: None,
+            frame: observe::Frame::identity(),
+            source: "full".into(),
+            view: "image".into(),
+            input_points: 0,
+        };
+        let a = Pipeline::new(PipelineOptions::default())
+            .run(&obs)
+            .unwrap_or_else(|e| panic!("{rows}x{cols}: {e}"));
+        assert!(
+            a.edt.iter().all(|d| d.is_finite() && *d >= 1.0),
+            "{rows}x{cols}"
+        );
+        assert_eq!(a.edt[[0, 0]], 1.0);
+        assert_eq!((a.topology.betti.b0, a.topology.betti.b1), (1, 0));
+        assert!(!a.topology.cores.is_empty());
+        assert!(a.topology.cores.iter().all(|c| c.radius.is_finite()));
+        let m = a.metrics.expect("metrics");
+        assert_eq!(m.betti_model, m.betti_observation, "{rows}x{cols}");
+        // measured: 1.0 (1², 2²), 0.9375 (8², the four corner pixels), 0.9990 (64²)
+        if rows >= 8 {
+            assert!(m.iou > 0.92, "{rows}x{cols}: IoU {}", m.iou);
+        }
+    }
+}
