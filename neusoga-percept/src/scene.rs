@@ -270,8 +270,8 @@ pub trait Segmenter {
     /// A short name for reports (`"identity"`, `"parts"`, `"sam"`, …).
     fn name(&self) -> &str;
     /// Whether [`Segmenter::segment`] answers every scene with the scene's mask as its only part
-    /// (or with no part). A pipeline may then start the geometry of the mask before the
-    /// segmentation is done. Default `false`; [`IdentitySegmenter`] says `true`.
+    /// (or with no part). A pipeline may then start the geometry of the mask, and what follows
+    /// from it, before the segmentation is done. Default `false`; [`IdentitySegmenter`] says `true`.
     fn keeps_mask(&self) -> bool {
         false
     }

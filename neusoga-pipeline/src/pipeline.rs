@@ -42,9 +42,10 @@
 //! Every stage uses rayon inside (row blocks of the EDT, cores beside voids, rings of stage G,
 //! row bands of `{G ≥ 1/2}`). In addition, when the segmenter keeps the mask
 //! ([`Segmenter::keeps_mask`]: the identity), stage G of the mask does not depend on the
-//! topology, so it runs as a rayon task beside the EDT, the topology and the segmentation; its
-//! result is used only if the segmentation is indeed the mask as its only part (checked, so a
-//! segmenter that claims it wrongly still gets its own parts). Likewise, when the topology
+//! topology, so it runs as a rayon task beside the EDT and the topology, and the Betti check's
+//! first synthesis (at R₀, which the cores fix) runs on rayon's workers while the calling thread
+//! segments; both are used only if the segmentation is indeed the mask as its only part
+//! (checked, so a segmenter that claims it wrongly still gets its own parts). Likewise, when the topology
 //! extractor can take a labelling computed beforehand
 //! ([`TopologyExtractor::labelling_connectivity`]), the calling thread labels the mask's runs
 //! while rayon's workers compute the EDT. [`Timings::total`] is the wall time, which is then less
@@ -292,7 +293,8 @@ pub struct Timings {
     pub metrics: f64,
     /// Wall time of the whole run. Stages may overlap: with a segmenter that keeps the mask
     /// ([`Segmenter::keeps_mask`], e.g. the identity) the geometry of the mask runs concurrently
-    /// with the EDT, the topology and the segmentation, so the stage times can add up to more.
+    /// with the EDT and the topology, and the first synthesis (counted in `symbol`) with the
+    /// segmentation, so the stage times can add up to more.
     pub total: f64,
 }
 
@@ -572,6 +574,8 @@ impl Pipeline {
     /// The Betti-check search over the candidate radii: the first (largest) radius whose
     /// `{G ≥ 1/2}` has the Betti numbers `target`: R₀, then R₁, then the floor, then
     /// bisection. Returns the model, its mask, the kernel, and whether the topology was kept.
+    /// `first`: the synthesis at `radii[0]`, when it was computed beforehand (beside the
+    /// segmentation).
     #[allow(clippy::too_many_arguments)]
     fn radius_search(
         &self,
@@ -583,28 +587,27 @@ impl Pipeline {
         obs: &Observation,
         conn: neusoga_topo::Connectivity,
         tried: &mut Vec<f64>,
+        first: Option<Synthesis>,
     ) -> Result<Synthesis, PipelineError> {
-        let (rows, cols) = obs.mask.dim();
-        let d = self.options.degree;
+        let options = &self.options;
+        let precomputed = first.inspect(|_| tried.push(radii[0]));
         let mut synthesise = |k: usize| -> Result<Synthesis, PipelineError> {
-            let radius = radii[k];
-            tried.push(radius);
-            let kernel = Kernel::from_radius(d, radius)?;
-            let model = build_model(
+            tried.push(radii[k]);
+            synthesise(
+                options,
                 part_rings,
-                &kernel,
+                radii[k],
+                target,
                 composition,
-                cols,
-                rows,
-                Some(&obs.frame),
-            );
-            // {G ≥ 1/2} directly: G is evaluated only near the control polygons
-            let field = model.field()?;
-            let model_mask = field.sample_mask(grid, LEVEL)?;
-            let ok = !self.options.betti_check || betti_numbers(model_mask.view(), conn) == target;
-            Ok((model, field, model_mask, kernel, ok))
+                grid,
+                obs,
+                conn,
+            )
         };
-        let first = synthesise(0)?;
+        let first = match precomputed {
+            Some(f) => f,
+            None => synthesise(0)?,
+        };
         let last_k = radii.len() - 1;
         if first.4 || last_k == 0 {
             return Ok(first);
@@ -634,12 +637,12 @@ impl Pipeline {
         Ok(best)
     }
 
-    /// Stages E, T and the segmentation, timed into `timings`.
+    /// Stages E and T, timed into `timings`.
     fn front(
         &mut self,
         obs: &Observation,
         timings: &mut Timings,
-    ) -> Result<(Array2<f32>, Topology, Segmentation), PipelineError> {
+    ) -> Result<(Array2<f32>, Topology), PipelineError> {
         let mask = &obs.mask;
         // A mask without background (the object fills the canvas) gets its distances to the
         // outside of the image, whose border is then the object's boundary, as stage G closes
@@ -679,31 +682,7 @@ impl Pipeline {
         };
         timings.topology = ms(t) + labels.as_ref().map_or(0.0, |l| l.1);
 
-        // Segmentation.
-        let t = Instant::now();
-        let positive: Vec<Prompt> = topology
-            .cores
-            .iter()
-            .map(|c| Prompt::new(c.center[0], c.center[1], c.radius))
-            .collect();
-        let negative: Vec<Prompt> = topology
-            .voids
-            .iter()
-            .map(|v| Prompt::new(v.center[0], v.center[1], v.radius))
-            .collect();
-        let mut scene = Scene::new(mask.view())
-            .with_prompts(&positive, &negative)
-            .with_distance(edt.view());
-        if let Some(img) = &obs.image {
-            scene = scene.with_image(img);
-        }
-        let mut segmentation = self.segmenter.segment(&scene)?;
-        if segmentation.parts.is_empty() {
-            // A segmenter that finds nothing: fall back to the whole mask.
-            segmentation = IdentitySegmenter.segment(&scene)?;
-        }
-        timings.segmentation = ms(t);
-        Ok((edt, topology, segmentation))
+        Ok((edt, topology))
     }
 
     /// Run every stage on `obs`.
@@ -725,11 +704,12 @@ impl Pipeline {
         let mut params = self.parameters(rows, cols);
 
         // With a segmenter that keeps the mask, stage G of the mask does not wait for stages
-        // E, T and the segmentation: it runs on the other core meanwhile (and is used only if
-        // the segmentation is indeed the mask as one part).
+        // E, T and the segmentation: it runs on the other core meanwhile, and the first
+        // synthesis of the Betti check runs beside the segmentation (both are used only if the
+        // segmentation is indeed the mask as one part).
         let speculate = self.segmenter.keeps_mask();
         let mut early: Option<(Result<MaskGeometry, GeomError>, f64)> = None;
-        let (edt, topology, segmentation) = rayon::in_place_scope(|s| {
+        let (edt, topology) = rayon::in_place_scope(|s| {
             if speculate {
                 let (early, g) = (&mut early, &params.geometry);
                 s.spawn(move |_| {
@@ -740,31 +720,8 @@ impl Pipeline {
             }
             self.front(obs, &mut timings)
         })?;
-        let early =
-            early.filter(|_| segmentation.parts.len() == 1 && segmentation.parts[0].mask == *mask);
 
-        // Geometry.
-        let t = Instant::now();
-        let (mut geometry, mut part_rings, composition) = match early {
-            Some((g, ms_g)) => {
-                timings.geometry = ms_g;
-                let g = g?;
-                let rings: Vec<Vec<Vec<Point2<f64>>>> = vec![g.rings.clone()];
-                (
-                    PartsGeometry::Separate(vec![g]),
-                    rings,
-                    CompositionMode::Sum,
-                )
-            }
-            None => {
-                let r = self.geometry(&segmentation, &params.geometry, rows, cols)?;
-                timings.geometry = ms(t);
-                r
-            }
-        };
-
-        // Symbol, with the Betti check.
-        let t = Instant::now();
+        // The kernel radii of the Betti check (from the topology's cores).
         let betti_obs = topology.betti;
         let conn = topology.connectivity;
         let min_core = topology
@@ -792,9 +749,6 @@ impl Pipeline {
             }
         };
         let grid = Grid::pixel_centers(cols, rows);
-        // The topology the control polygons can carry: the observation's, less the rings that
-        // stage G dropped (reported in `lost`); reducing R cannot bring those back.
-        let target = achievable_betti(betti_obs, &geometry);
         // Candidate radii R₀·step^k down to the floor; the Betti check picks the first (largest)
         // that keeps the topology: R₀, then R₁, then the floor, then bisection over k between
         // them (at most 3 + ⌈log₂ K⌉ syntheses instead of K + 1; usually 1 or 2).
@@ -805,8 +759,88 @@ impl Pipeline {
                 radii.push((last * self.options.radius_step).max(floor));
             }
         }
+
+        // The early geometry as one part, and its stage G error (reported only if it is used).
+        let mut early_error = None;
+        let early = match early {
+            Some((Ok(g), ms_g)) => {
+                let rings: Vec<Vec<Vec<Point2<f64>>>> = vec![g.rings.clone()];
+                Some((PartsGeometry::Separate(vec![g]), rings, ms_g))
+            }
+            Some((Err(e), _)) => {
+                early_error = Some(e);
+                None
+            }
+            None => None,
+        };
+
+        // Segmentation on this thread, and beside it, on rayon's workers, the synthesis at R₀
+        // from the early geometry.
+        let mut first: Option<(Result<Synthesis, PipelineError>, f64)> = None;
+        let segmentation = {
+            let options = &self.options;
+            let segmenter = &mut self.segmenter;
+            let (grid, radius, early, edt, topology) = (&grid, radii[0], &early, &edt, &topology);
+            rayon::in_place_scope(|s| {
+                if let Some((g, rings, _)) = early {
+                    let first = &mut first;
+                    s.spawn(move |_| {
+                        let t = Instant::now();
+                        let target = achievable_betti(betti_obs, g);
+                        let r = synthesise(
+                            options,
+                            rings,
+                            radius,
+                            target,
+                            CompositionMode::Sum,
+                            grid,
+                            obs,
+                            conn,
+                        );
+                        *first = Some((r, ms(t)));
+                    });
+                }
+                segment(segmenter.as_mut(), obs, edt, topology)
+            })
+        };
+        let (segmentation, segmentation_ms) = segmentation?;
+        timings.segmentation = segmentation_ms;
+        let is_mask = segmentation.parts.len() == 1 && segmentation.parts[0].mask == *mask;
+
+        // Geometry.
+        let t = Instant::now();
+        let mut first_ms = 0.0;
+        let (mut geometry, mut part_rings, composition, first) = match (is_mask, early, early_error)
+        {
+            (true, _, Some(e)) => return Err(e.into()),
+            (true, Some((g, rings, ms_g)), None) => {
+                timings.geometry = ms_g;
+                let first = match first {
+                    Some((r, ms_s)) => {
+                        first_ms = ms_s;
+                        Some(r?)
+                    }
+                    None => None,
+                };
+                (g, rings, CompositionMode::Sum, first)
+            }
+            _ => {
+                let (g, rings, c) = self.geometry(&segmentation, &params.geometry, rows, cols)?;
+                timings.geometry = ms(t);
+                (g, rings, c, None)
+            }
+        };
+
+        // Symbol, with the Betti check (the synthesis beside the segmentation counts here).
+        let t = Instant::now();
+        // The topology the control polygons can carry: the observation's, less the rings that
+        // stage G dropped (reported in `lost`); reducing R cannot bring those back.
+        let target = achievable_betti(betti_obs, &geometry);
         let mut tried = Vec::new();
-        let search = |part_rings: &[Vec<Vec<Point2<f64>>>], target: Betti, tried: &mut Vec<f64>| {
+        let search = |part_rings: &[Vec<Vec<Point2<f64>>>],
+                      target: Betti,
+                      tried: &mut Vec<f64>,
+                      first: Option<Synthesis>| {
             self.radius_search(
                 part_rings,
                 &radii,
@@ -816,10 +850,11 @@ impl Pipeline {
                 obs,
                 conn,
                 tried,
+                first,
             )
         };
         let (mut model, mut field_g, mut model_mask, mut kernel, ok) =
-            search(&part_rings, target, &mut tried)?;
+            search(&part_rings, target, &mut tried, first)?;
         // Error-bounded mode: if the fitted control polygons lost the topology at every radius
         // down to the floor (a pinched neck or slit the Betti check cannot restore), stage G
         // again with every ring kept as traced, whose pixel centres stay inside at R ≤ 1/2 px.
@@ -836,7 +871,7 @@ impl Pipeline {
             let (g2, r2, _) = self.geometry(&segmentation, &g, rows, cols)?;
             extra_geometry = ms(t_geom);
             let target2 = achievable_betti(betti_obs, &g2);
-            let (m2, f2, mask2, k2, ok2) = search(&r2, target2, &mut tried)?;
+            let (m2, f2, mask2, k2, ok2) = search(&r2, target2, &mut tried, None)?;
             if ok2 {
                 (geometry, part_rings, model, field_g, model_mask, kernel) =
                     (g2, r2, m2, f2, mask2, k2);
@@ -846,7 +881,7 @@ impl Pipeline {
         }
         // the fallback's stage G counts as geometry, its syntheses as symbol
         timings.geometry += extra_geometry;
-        timings.symbol = ms(t) - extra_geometry;
+        timings.symbol = ms(t) - extra_geometry + first_ms;
         let t = Instant::now();
         let field = if self.options.field {
             compose_raster(&model, &grid)?
@@ -1033,6 +1068,71 @@ pub fn boundary_curve(
 }
 
 /// The observation's Betti numbers less the rings that stage G dropped.
+/// The segmentation stage: the topology's cores and voids as prompts, the EDT as the distance
+/// array; a segmenter that finds nothing falls back to the whole mask. Returns the time, ms.
+fn segment(
+    segmenter: &mut dyn Segmenter,
+    obs: &Observation,
+    edt: &Array2<f32>,
+    topology: &Topology,
+) -> Result<(Segmentation, f64), PipelineError> {
+    let t = Instant::now();
+    let mask = &obs.mask;
+    let positive: Vec<Prompt> = topology
+        .cores
+        .iter()
+        .map(|c| Prompt::new(c.center[0], c.center[1], c.radius))
+        .collect();
+    let negative: Vec<Prompt> = topology
+        .voids
+        .iter()
+        .map(|v| Prompt::new(v.center[0], v.center[1], v.radius))
+        .collect();
+    let mut scene = Scene::new(mask.view())
+        .with_prompts(&positive, &negative)
+        .with_distance(edt.view());
+    if let Some(img) = &obs.image {
+        scene = scene.with_image(img);
+    }
+    let mut segmentation = segmenter.segment(&scene)?;
+    if segmentation.parts.is_empty() {
+        // A segmenter that finds nothing: fall back to the whole mask.
+        segmentation = IdentitySegmenter.segment(&scene)?;
+    }
+    Ok((segmentation, ms(t)))
+}
+
+/// One synthesis of the Betti-check search: the model at `radius`, its field, `{G ≥ 1/2}` on
+/// `grid`, the kernel, and whether the mask has the Betti numbers `target` (always true with
+/// the check off).
+#[allow(clippy::too_many_arguments)]
+fn synthesise(
+    options: &PipelineOptions,
+    part_rings: &[Vec<Vec<Point2<f64>>>],
+    radius: f64,
+    target: Betti,
+    composition: CompositionMode,
+    grid: &Grid,
+    obs: &Observation,
+    conn: neusoga_topo::Connectivity,
+) -> Result<Synthesis, PipelineError> {
+    let (rows, cols) = obs.mask.dim();
+    let kernel = Kernel::from_radius(options.degree, radius)?;
+    let model = build_model(
+        part_rings,
+        &kernel,
+        composition,
+        cols,
+        rows,
+        Some(&obs.frame),
+    );
+    // {G ≥ 1/2} directly: G is evaluated only near the control polygons
+    let field = model.field()?;
+    let model_mask = field.sample_mask(grid, LEVEL)?;
+    let ok = !options.betti_check || betti_numbers(model_mask.view(), conn) == target;
+    Ok((model, field, model_mask, kernel, ok))
+}
+
 fn achievable_betti(observed: Betti, geometry: &PartsGeometry) -> Betti {
     let mut b = observed;
     if let PartsGeometry::Separate(gs) = geometry {

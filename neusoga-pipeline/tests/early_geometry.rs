@@ -1,6 +1,7 @@
-//! Stage G of the mask runs concurrently with stages E, T and the segmentation when the
-//! segmenter keeps the mask: the result must be the one the sequential order gives, and a
-//! segmenter that claims to keep the mask but does not must still be honoured.
+//! Stage G of the mask runs concurrently with stages E, T and the segmentation, and the first
+//! synthesis of the Betti check beside the segmentation, when the segmenter keeps the mask: the
+//! result must be the one the sequential order gives, and a segmenter that claims to keep the
+//! mask but does not must still be honoured.
 
 use neusoga_percept::{IdentitySegmenter, Part, PerceptError, Scene, Segmentation, Segmenter};
 use neusoga_pipeline::{demo, Pipeline, PipelineOptions};
@@ -50,7 +51,18 @@ fn early_geometry_equals_the_sequential_one() {
     assert!(!Sequential.keeps_mask());
     // R₀ chosen both ways: by the error budget and by a smaller core
     let mut reasons = Vec::new();
-    for o in &demo::demo_observations(192).unwrap() {
+    let mut observations = demo::demo_observations(192).unwrap();
+    // a disc with a one-pixel hole: R₀ loses the hole, so the Betti check goes on from the
+    // synthesis that ran beside the segmentation (five radii)
+    let mut holed = observations[0].clone();
+    holed.mask = ndarray::Array2::from_shape_fn((96, 96), |(r, c)| {
+        let (x, y) = (c as f64 - 47.5, r as f64 - 47.5);
+        x * x + y * y < 900.0 && (r, c) != (47, 47)
+    });
+    holed.source = "disc with a one-pixel hole".into();
+    observations.push(holed);
+    let mut longest_search = 0;
+    for o in &observations {
         let early = Pipeline::new(PipelineOptions::default()).run(o).unwrap();
         let seq = Pipeline::new(PipelineOptions::default())
             .with_segmenter(Box::new(Sequential))
@@ -61,6 +73,7 @@ fn early_geometry_equals_the_sequential_one() {
         assert_eq!(early.kernel, seq.kernel, "{}", o.source);
         assert_eq!(early.model.to_json(), seq.model.to_json(), "{}", o.source);
         reasons.push(early.kernel.reason.clone());
+        longest_search = longest_search.max(early.kernel.tried.len());
         assert!(early.timings.total > 0.0 && early.timings.geometry > 0.0);
         // the splines handed out (taken from the field of the chosen synthesis) are the model's
         let from_model = early.model.splines().unwrap();
@@ -78,6 +91,7 @@ fn early_geometry_equals_the_sequential_one() {
         reasons.iter().any(|r| r.starts_with("feature size")),
         "{reasons:?}"
     );
+    assert!(longest_search > 2, "{longest_search}");
 }
 
 #[test]
