@@ -812,7 +812,7 @@ impl AreaSpline {
         let boxes = [(delta, delta), (a, full), (full, a)];
         let half_plane = level == 0.5;
         let mut out = vec![false; rows * cols];
-        const BAND: usize = 16;
+        const BAND: usize = 32;
         let band_len = BAND * cols;
         let work = |(bi, chunk): (usize, &mut [bool])| -> Option<usize> {
             let r0 = bi * BAND;
