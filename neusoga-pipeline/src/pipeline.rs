@@ -1067,7 +1067,6 @@ pub fn boundary_curve(
     Ok(curves)
 }
 
-/// The observation's Betti numbers less the rings that stage G dropped.
 /// The segmentation stage: the topology's cores and voids as prompts, the EDT as the distance
 /// array; a segmenter that finds nothing falls back to the whole mask. Returns the time, ms.
 fn segment(
@@ -1133,6 +1132,7 @@ fn synthesise(
     Ok((model, field, model_mask, kernel, ok))
 }
 
+/// The observation's Betti numbers less the rings that stage G dropped.
 fn achievable_betti(observed: Betti, geometry: &PartsGeometry) -> Betti {
     let mut b = observed;
     if let PartsGeometry::Separate(gs) = geometry {
