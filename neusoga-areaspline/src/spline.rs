@@ -1298,15 +1298,12 @@ fn ceil_index(v: f64, hi: usize) -> usize {
         0
     } else if v >= hi as f64 {
         hi
+    } else if v < TWO_52 {
+        // 0 < v < 2⁵²: the truncating cast through i64 (one instruction each way) is ⌊v⌋
+        let t = v as i64;
+        (t + i64::from((t as f64) < v)) as usize
     } else {
-        // 0 < v < hi: the truncating cast is ⌊v⌋ (through i64, one instruction each way,
-        // below 2⁵² where every such v is not yet an integer)
-        if v < TWO_52 {
-            let t = v as i64;
-            (t + i64::from((t as f64) < v)) as usize
-        } else {
-            v as usize
-        }
+        v as usize // an integer already
     }
 }
 

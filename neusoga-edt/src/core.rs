@@ -70,7 +70,7 @@ enum Mode {
 /// modes `a_i = f_i + i²` (then the parabolas' intersections are `(a_v − a_u) / 2(v − u)` and the
 /// hidden test needs two products instead of five, with the same integer value), in the float
 /// mode `f_i` itself (the test keeps its original rounding).
-trait Arith: Copy + PartialOrd + Default {
+trait Arith: Copy + PartialOrd {
     /// The key of the parabola of column `i` at vertical distance `g` (height `g²·wr`).
     fn key(i: i64, g: u32, p: &Params) -> Self;
     /// The key of the virtual background candidate at column `i` (height 0).

@@ -45,8 +45,8 @@
 //! topology, so it runs as a rayon task beside the EDT and the topology, and the Betti check's
 //! first synthesis (at R₀, which the cores fix) runs on rayon's workers while the calling thread
 //! segments; both are used only if the segmentation is indeed the mask as its only part
-//! (checked, so a segmenter that claims it wrongly still gets its own parts). Likewise, when the topology
-//! extractor can take a labelling computed beforehand
+//! (checked, so a segmenter that claims it wrongly still gets its own parts). Likewise, when
+//! the topology extractor can take a labelling computed beforehand
 //! ([`TopologyExtractor::labelling_connectivity`]), the calling thread labels the mask's runs
 //! while rayon's workers compute the EDT. [`Timings::total`] is the wall time, which is then less
 //! than the sum of the stage times.
