@@ -610,7 +610,15 @@ pub(crate) struct DistSink;
 struct DistRow<'a> {
     out: &'a mut [f32],
     wc: f64,
+    /// Unit spacing with integer heights (the integer modes): squared distances below 2²⁴ are
+    /// exact in `f32`, and `f32`'s correctly rounded square root of them is the `f64` square
+    /// root rounded to `f32` (double rounding is innocuous for the square root from 53 to 24
+    /// bits), so such segments are computed in `f32`, four lanes at a time.
+    unit: bool,
 }
+
+/// 2²⁴: the integers below it are exact in `f32`.
+const F32_EXACT: f64 = 16_777_216.0;
 
 impl Segments for DistRow<'_> {
     #[inline(always)]
@@ -623,10 +631,21 @@ impl Segments for DistRow<'_> {
     fn segment(&mut self, x0: usize, x1: usize, s: i64, f: f64) {
         let wc = self.wc;
         if let Some(o) = self.out.get_mut(x0..x1) {
-            let d0 = (x0 as i64 - s) as f64;
-            for (j, v) in o.iter_mut().enumerate() {
-                let d = d0 + j as f64;
-                *v = (d * d * wc + f).sqrt() as f32;
+            let (d0, d1) = (x0 as i64 - s, x1 as i64 - 1 - s);
+            let dmax = d0.unsigned_abs().max(d1.unsigned_abs()) as f64;
+            if self.unit && dmax * dmax + f < F32_EXACT {
+                // every d² + f below 2²⁴: exact in f32 (so is every d, j and d0 + j)
+                let (d0, f) = (d0 as i32, f as f32);
+                for (j, v) in (0i32..).zip(o.iter_mut()) {
+                    let d = (d0 + j) as f32;
+                    *v = (d * d + f).sqrt();
+                }
+            } else {
+                let d0 = d0 as f64;
+                for (j, v) in o.iter_mut().enumerate() {
+                    let d = d0 + j as f64;
+                    *v = (d * d * wc + f).sqrt() as f32;
+                }
             }
         }
     }
@@ -651,7 +670,16 @@ impl RowSink for DistSink {
         p: &Params,
         sc: &mut Scratch,
     ) {
-        row_pass(g, p, sc, &mut DistRow { out, wc: p.wc });
+        row_pass(
+            g,
+            p,
+            sc,
+            &mut DistRow {
+                out,
+                wc: p.wc,
+                unit: matches!(p.mode, Mode::Int64 | Mode::Int128),
+            },
+        );
     }
 }
 

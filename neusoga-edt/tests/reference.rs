@@ -105,7 +105,8 @@ fn check_exact(mask: &Array2<bool>, opts: &EdtOptions) -> Result<(), TestCaseErr
         }
         let wd = w.sqrt() as f32;
         if unit || w.is_infinite() {
-            prop_assert!(ulps(dv, wd) <= 1, "distance at {:?}: {} vs {}", idx, dv, wd);
+            // unit spacing: the correctly rounded square root of the exact squared distance
+            prop_assert_eq!(dv, wd, "distance at {:?}", idx);
         } else {
             prop_assert!(ulps(dv, wd) <= 2, "distance at {:?}: {} vs {}", idx, dv, wd);
         }
