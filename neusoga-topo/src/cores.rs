@@ -115,29 +115,19 @@ fn scan_rows(
     if r0 + 1 < rows {
         hmax3(row(r0 + 1), &mut hd);
     }
-    const BLOCK: usize = 16;
+    const BLOCK: usize = 32;
+    // the candidate test; false for NaN (f32::max ignores NaN neighbours)
+    let keep =
+        |v: f32, h: f32, u: f32, d: f32| (v >= h) & (v >= u) & (v >= d) & (v > 0.0) & (v >= thr);
+    let whole = cols - cols % BLOCK;
     for r in r0..r1 {
         let cur = row(r);
-        for c0 in (0..cols).step_by(BLOCK) {
-            let c1 = (c0 + BLOCK).min(cols);
-            // Most blocks hold no candidate: one branch-free test per block (it vectorises).
-            // The tests are false for NaN; f32::max ignores NaN neighbours.
-            let block = cur[c0..c1]
-                .iter()
-                .zip(&hc[c0..c1])
-                .zip(hu[c0..c1].iter().zip(&hd[c0..c1]));
-            let any = block.fold(0u32, |a, ((&v, &h), (&u, &d))| {
-                a | ((v >= h) & (v >= u) & (v >= d) & (v > 0.0) & (v >= thr)) as u32
-            });
-            if any == 0 {
-                continue;
-            }
+        let mut found = |c0: usize, c1: usize| {
             for c in c0..c1 {
-                let (v, h, u, d) = (cur[c], hc[c], hu[c], hd[c]);
-                let keep = v >= h && v > 0.0 && v >= thr && v >= u && v >= d;
-                if !keep {
+                if !keep(cur[c], hc[c], hu[c], hd[c]) {
                     continue;
                 }
+                let v = cur[c];
                 if has_equal_neighbour(data, rows, cols, r, c, v) {
                     flat.push(r * cols + c);
                 } else {
@@ -148,7 +138,27 @@ fn scan_rows(
                     });
                 }
             }
+        };
+        // Most blocks hold no candidate: one branch-free test per block (fixed-size chunks,
+        // so that it unrolls and vectorises).
+        let blocks = cur[..whole]
+            .chunks_exact(BLOCK)
+            .zip(hc[..whole].chunks_exact(BLOCK))
+            .zip(
+                hu[..whole]
+                    .chunks_exact(BLOCK)
+                    .zip(hd[..whole].chunks_exact(BLOCK)),
+            );
+        for (b, ((v, h), (u, d))) in blocks.enumerate() {
+            let mut any = false;
+            for j in 0..BLOCK {
+                any |= keep(v[j], h[j], u[j], d[j]);
+            }
+            if any {
+                found(b * BLOCK, (b + 1) * BLOCK);
+            }
         }
+        found(whole, cols);
         std::mem::swap(&mut hu, &mut hc);
         std::mem::swap(&mut hc, &mut hd);
         if r + 2 < rows {
@@ -476,6 +486,22 @@ mod tests {
         }
     }
 
+    /// A lone maximum at every column (and so at every position of a block and of the tail
+    /// after the last whole block) is found.
+    #[test]
+    fn a_lone_maximum_is_found_at_every_column() {
+        for cols in [1usize, 31, 32, 33, 64, 97] {
+            for peak in 0..cols {
+                let d = Array2::from_shape_fn((3, cols), |(r, c)| {
+                    1000.0 - (r.abs_diff(1) + c.abs_diff(peak)) as f32
+                });
+                let p = local_maxima(d.view(), 0.0);
+                assert_eq!(p.len(), 1, "cols {cols}, peak {peak}");
+                assert_eq!((p[0].pixel, p[0].plateau), ([1, peak], 1));
+            }
+        }
+    }
+
     proptest! {
         /// Tall arrays: several row bands.
         #[test]
@@ -487,10 +513,10 @@ mod tests {
         }
 
         /// The blocked scan finds exactly the plateaus the definition gives (values from a small
-        /// set, so that plateaus and ties are common; widths across several 16-pixel blocks).
+        /// set, so that plateaus and ties are common; widths across several 32-pixel blocks).
         #[test]
         fn local_maxima_match_the_definition(
-            rows in 1usize..12, cols in 1usize..70, seed in any::<u64>(), levels in 1u32..6,
+            rows in 1usize..12, cols in 1usize..140, seed in any::<u64>(), levels in 1u32..6,
             thr in 0.0f32..3.0, nan in any::<bool>(),
         ) {
             let mut st = seed | 1;
