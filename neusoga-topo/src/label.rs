@@ -209,6 +209,12 @@ fn run_end(row: &[bool], mut e: usize, v: bool) -> usize {
 /// background runs (the dual connectivity), with per-label statistics. Rows alternate runs of
 /// `true` and `false`; a run's value is known from the row's first value and its parity.
 fn scan(mask: ArrayView2<bool>, conn: Connectivity) -> Scan {
+    scan_band(mask, conn, [true, true])
+}
+
+/// [`scan`] of a band of rows: `borders` says whether the band's first and last rows lie on
+/// the image's border (the left and right columns always do).
+fn scan_band(mask: ArrayView2<bool>, conn: Connectivity, borders: [bool; 2]) -> Scan {
     let std = mask.as_standard_layout();
     let (rows, cols) = std.dim();
     let data: &[bool] = std.as_slice().unwrap_or(&[]);
@@ -242,7 +248,7 @@ fn scan(mask: ArrayView2<bool>, conn: Connectivity) -> Scan {
         } else {
             (0, 0)
         };
-        let border_row = r == 0 || r + 1 == rows;
+        let border_row = (r == 0 && borders[0]) || (r + 1 == rows && borders[1]);
         let mut j = pbegin;
         for k in begin..end {
             let v = row_first ^ ((k - begin) % 2 == 1);
@@ -616,6 +622,22 @@ pub fn label(mask: ArrayView2<bool>, conn: Connectivity) -> Labelling {
 /// assert_eq!((b.b0, b.b1), (1, 2));
 /// ```
 pub fn betti_numbers(mask: ArrayView2<bool>, conn: Connectivity) -> Betti {
+    // large masks: bands of rows scanned on rayon's workers, joined at their seams
+    #[cfg(feature = "parallel")]
+    {
+        let (rows, cols) = mask.dim();
+        if rows * cols >= 1 << 16 && rows >= 64 {
+            let bands = (2 * rayon::current_num_threads()).clamp(1, rows / 32);
+            if bands > 1 {
+                return betti_banded(mask, conn, bands);
+            }
+        }
+    }
+    betti_serial(mask, conn)
+}
+
+/// [`betti_numbers`] in one scan.
+fn betti_serial(mask: ArrayView2<bool>, conn: Connectivity) -> Betti {
     let mut s = scan(mask, conn);
     let n = s.parent.len();
     let mut b = Betti::default();
@@ -630,6 +652,98 @@ pub fn betti_numbers(mask: ArrayView2<bool>, conn: Connectivity) -> Betti {
                 b.b0 += 1;
             } else if !border[l] {
                 b.b1 += 1;
+            }
+        }
+    }
+    b
+}
+
+/// [`betti_numbers`] from `bands` bands of rows scanned independently (on rayon's workers with
+/// the `parallel` feature): the sets of each band are joined with those of the next where the
+/// runs of the band's last row and of the next band's first row touch (same value, under that
+/// value's connectivity); a set touches the border if any of its bands' sets does.
+fn betti_banded(mask: ArrayView2<bool>, conn: Connectivity, bands: usize) -> Betti {
+    let std = mask.as_standard_layout();
+    let rows = std.nrows();
+    let bands = bands.clamp(1, rows.max(1));
+    let per = rows.div_ceil(bands);
+    let ranges: Vec<(usize, usize)> = (0..rows)
+        .step_by(per.max(1))
+        .map(|r0| (r0, (r0 + per).min(rows)))
+        .collect();
+    let band = |&(r0, r1): &(usize, usize)| {
+        let view = std.slice(ndarray::s![r0..r1, ..]);
+        let mut sc = scan_band(view, conn, [r0 == 0, r1 == rows]);
+        // every label's root within the band
+        for l in 0..sc.parent.len() {
+            find(&mut sc.parent, l as u32);
+        }
+        sc
+    };
+    #[cfg(feature = "parallel")]
+    let scans: Vec<Scan> = {
+        use rayon::prelude::*;
+        ranges.par_iter().map(band).collect()
+    };
+    #[cfg(not(feature = "parallel"))]
+    let scans: Vec<Scan> = ranges.iter().map(band).collect();
+
+    // global sets: band k's label l is offset[k] + its band root
+    let mut offset = Vec::with_capacity(scans.len());
+    let mut total = 0usize;
+    for sc in &scans {
+        offset.push(total as u32);
+        total += sc.parent.len();
+    }
+    let mut parent: Vec<u32> = (0..total as u32).collect();
+    let global = |k: usize, l: u32| offset[k] + scans[k].parent[l as usize];
+    let fg_eight = conn == Connectivity::Eight;
+    for k in 1..scans.len() {
+        let (up, down) = (&scans[k - 1], &scans[k]);
+        let last = up.rows - 1;
+        let a = &up.runs[up.row_start[last]..up.row_start[last + 1]];
+        let b = &down.runs[down.row_start[0]..down.row_start[1]];
+        let mut j = 0;
+        for ra in a {
+            let fg = up.stats[ra.label as usize].fg;
+            let eight = fg == fg_eight;
+            // runs of `b` ending before `ra` starts touch neither it nor the runs after it
+            while j < b.len() && b[j].end < ra.start {
+                j += 1;
+            }
+            let mut q = j;
+            while q < b.len() && b[q].start <= ra.end {
+                let rb = &b[q];
+                let touches = if eight {
+                    true
+                } else {
+                    rb.start < ra.end && rb.end > ra.start
+                };
+                if touches && down.stats[rb.label as usize].fg == fg {
+                    union(&mut parent, global(k - 1, ra.label), global(k, rb.label));
+                }
+                q += 1;
+            }
+        }
+    }
+    let mut border = vec![false; total];
+    for (k, sc) in scans.iter().enumerate() {
+        for (l, st) in sc.stats.iter().enumerate() {
+            let root = find(&mut parent, global(k, l as u32)) as usize;
+            border[root] |= st.border;
+        }
+    }
+    let mut b = Betti::default();
+    for (k, sc) in scans.iter().enumerate() {
+        for (l, st) in sc.stats.iter().enumerate() {
+            let g = offset[k] + l as u32;
+            // each global set counted once: at its root, which is a band root
+            if sc.parent[l] as usize == l && parent[g as usize] == g {
+                if st.fg {
+                    b.b0 += 1;
+                } else if !border[g as usize] {
+                    b.b1 += 1;
+                }
             }
         }
     }
@@ -723,5 +837,58 @@ impl Members for RunLabels {
     }
     fn hole_mask(&self) -> Array2<bool> {
         RunLabels::hole_mask(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn noise(rows: usize, cols: usize, seed: u64, density: u32) -> Array2<bool> {
+        let mut st = seed | 1;
+        Array2::from_shape_fn((rows, cols), |_| {
+            st ^= st << 13;
+            st ^= st >> 7;
+            st ^= st << 17;
+            (st >> 40) % 100 < density as u64
+        })
+    }
+
+    /// Sets that meet only diagonally across a seam: one component under 8-connectivity (and
+    /// its background two sets under 4), two under 4-connectivity.
+    #[test]
+    fn a_diagonal_step_across_a_seam() {
+        let mut m = Array2::from_elem((8, 6), false);
+        m[[3, 2]] = true;
+        m[[4, 3]] = true;
+        for bands in 1..=8 {
+            let eight = betti_banded(m.view(), Connectivity::Eight, bands);
+            let four = betti_banded(m.view(), Connectivity::Four, bands);
+            assert_eq!((eight.b0, eight.b1), (1, 0), "{bands} bands");
+            assert_eq!((four.b0, four.b1), (2, 0), "{bands} bands");
+        }
+        // a ring cut by every seam keeps its hole
+        let ring = Array2::from_shape_fn((9, 9), |(r, c)| {
+            let d = (r as i64 - 4).abs().max((c as i64 - 4).abs());
+            d == 2 || d == 3
+        });
+        for bands in 1..=9 {
+            let b = betti_banded(ring.view(), Connectivity::Eight, bands);
+            assert_eq!((b.b0, b.b1), (1, 1), "{bands} bands");
+        }
+    }
+
+    proptest! {
+        /// Banded counts equal the one-scan counts, for any number of bands.
+        #[test]
+        fn bands_do_not_change_the_betti_numbers(
+            rows in 1usize..40, cols in 1usize..40, seed in any::<u64>(),
+            density in 5u32..95, bands in 1usize..9, eight in any::<bool>(),
+        ) {
+            let m = noise(rows, cols, seed, density);
+            let conn = if eight { Connectivity::Eight } else { Connectivity::Four };
+            prop_assert_eq!(betti_banded(m.view(), conn, bands), betti_serial(m.view(), conn));
+        }
     }
 }
