@@ -805,7 +805,7 @@ impl Pipeline {
         };
         let (segmentation, segmentation_ms) = segmentation?;
         timings.segmentation = segmentation_ms;
-        let is_mask = segmentation.parts.len() == 1 && segmentation.parts[0].mask == *mask;
+        let is_mask = segmentation.parts.len() == 1 && same_mask(&segmentation.parts[0].mask, mask);
 
         // Geometry.
         let t = Instant::now();
@@ -1130,6 +1130,14 @@ fn synthesise(
     let model_mask = field.sample_mask(grid, LEVEL)?;
     let ok = !options.betti_check || betti_numbers(model_mask.view(), conn) == target;
     Ok((model, field, model_mask, kernel, ok))
+}
+
+/// `a == b`, as one memory comparison when both are in standard layout.
+fn same_mask(a: &Array2<bool>, b: &Array2<bool>) -> bool {
+    match (a.as_slice(), b.as_slice()) {
+        (Some(x), Some(y)) => a.dim() == b.dim() && x == y,
+        _ => a == b,
+    }
 }
 
 /// The observation's Betti numbers less the rings that stage G dropped.
