@@ -134,8 +134,10 @@ fn block_count(nr: usize, nc: usize, parallel: bool) -> usize {
     {
         let threads = rayon::current_num_threads();
         if parallel && threads > 1 && nr.saturating_mul(nc) >= 1 << 15 {
-            // A few blocks per thread balance uneven content; keep blocks at least 16 rows tall.
-            return (threads * 2).min(nr / 16).max(1);
+            // Four blocks per thread balance uneven content and a late-joining worker (a
+            // block of a 1024² mask is then 128 rows, its `g` half a megabyte, still in cache
+            // for the backward sweep); keep blocks at least 16 rows tall.
+            return (threads * 4).min(nr / 16).max(1);
         }
     }
     let _ = (nr, nc, parallel);
