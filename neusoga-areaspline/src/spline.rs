@@ -814,10 +814,10 @@ impl AreaSpline {
         let mut out = vec![false; rows * cols];
         const BAND: usize = 32;
         let band_len = BAND * cols;
+        let lists = self.band_edges(grid, BAND, full.max(boxes[0].1) * 2.0 + grid.dy);
         let work = |(bi, chunk): (usize, &mut [bool])| -> Option<usize> {
             let r0 = bi * BAND;
-            let nr = chunk.len() / cols;
-            self.mask_band(grid, r0, nr, level, &boxes, half_plane, chunk)
+            self.mask_band(grid, r0, level, &boxes, half_plane, &lists[bi], chunk)
         };
         #[cfg(feature = "parallel")]
         let evaluations: Option<Vec<usize>> = {
@@ -841,8 +841,53 @@ impl AreaSpline {
         Ok((mask, stats))
     }
 
-    /// Rows `r0 .. r0 + nr` of [`AreaSpline::sample_mask`]: the number of exact per-edge
-    /// evaluations, or `None` if a decided sample has a winding number other than 0 or 1.
+    /// For every band of `band` rows of `grid`, the edges (ascending) whose y-range grown by
+    /// `reach` meets the band's rows: `b.y + reach ≥ y(first row)` and `a.y − reach ≤ y(last
+    /// row)`. Each edge visits only the bands it meets (from an estimate of the first, corrected
+    /// by the same comparisons), not every band.
+    fn band_edges(&self, grid: &Grid, band: usize, reach: f64) -> Vec<Vec<u32>> {
+        let nb = grid.rows.div_ceil(band);
+        let ys = |b: usize| {
+            (
+                grid.y(b * band),
+                grid.y(((b + 1) * band).min(grid.rows) - 1),
+            )
+        };
+        let mut lists = vec![Vec::new(); nb];
+        let per_band = grid.dy * band as f64;
+        for (i, e) in self.edges.iter().enumerate() {
+            let (lo, hi) = (e.a[1] - reach, e.b[1] + reach);
+            // an estimate of the first band whose last row is at or above `lo`, then corrected
+            let t = (lo - grid.y0) / per_band;
+            let mut b = if t > 0.0 {
+                (t as usize).min(nb - 1) // saturating; NaN was excluded by `t > 0`
+            } else {
+                0
+            };
+            while b > 0 && ys(b - 1).1 >= lo {
+                b -= 1;
+            }
+            while b < nb && ys(b).1 < lo {
+                b += 1;
+            }
+            while b < nb {
+                let (yb0, yb1) = ys(b);
+                if !(hi >= yb0) {
+                    break; // every later band starts further up
+                }
+                if lo <= yb1 {
+                    lists[b].push(i as u32);
+                }
+                b += 1;
+            }
+        }
+        lists
+    }
+
+    /// The rows of [`AreaSpline::sample_mask`] that `out` holds, from row `r0` on: the number of
+    /// exact per-edge evaluations, or `None` if a decided sample has a winding number other
+    /// than 0 or 1. `band_edges`: the edges that can matter to these rows
+    /// ([`AreaSpline::band_edges`]).
     ///
     /// Works row by row on sorted lists, never on per-sample arrays: the crossings of the row
     /// give the winding number as spans (filled into `out`), each box gives the union of the
@@ -853,10 +898,10 @@ impl AreaSpline {
         &self,
         grid: &Grid,
         r0: usize,
-        nr: usize,
         level: f64,
         boxes: &[(f64, f64); 3],
         half_plane: bool,
+        band_edges: &[u32],
         out: &mut [bool],
     ) -> Option<usize> {
         let k = &*self.kernel.b;
@@ -887,15 +932,6 @@ impl AreaSpline {
             let (c0, c1) = col_range(x_lo - hx, x_hi + hx);
             (c0 < c1).then_some((c0, c1))
         };
-        // the edges that can matter to this band
-        let (yb0, yb1) = (grid.y(r0), grid.y(r0 + nr - 1));
-        let reach = full.max(boxes[0].1) * 2.0 + grid.dy;
-        let band_edges: Vec<u32> = (0..self.edges.len() as u32)
-            .filter(|&i| {
-                let e = &self.edges[i as usize];
-                e.b[1] + reach >= yb0 && e.a[1] - reach <= yb1
-            })
-            .collect();
         let mut cross: Vec<(f64, i32)> = Vec::new();
         let mut ivs: [Vec<(usize, usize)>; 3] = Default::default();
         let mut united: [Vec<(usize, usize)>; 3] = Default::default();
