@@ -609,7 +609,8 @@ pub fn label(mask: ArrayView2<bool>, conn: Connectivity) -> Labelling {
 
 /// Betti numbers `b0` (foreground components under `conn`) and `b1` (holes: background
 /// components under the dual connectivity that do not touch the border), from one raster scan
-/// with no label image.
+/// with no label image (with the `parallel` feature, masks of 2¹⁶ pixels and more are scanned
+/// as bands of rows on rayon's workers, whose sets are joined at the seams: the same numbers).
 ///
 /// ```
 /// use ndarray::Array2;
