@@ -26,7 +26,7 @@ impl Default for LevelSetOptions {
 }
 
 /// [`level_set_with`] with default options.
-pub fn level_set<F: Field + ?Sized>(
+pub fn level_set<F: Field + Sync + ?Sized>(
     field: &F,
     raster: &Array2<f64>,
     grid: &Grid,
@@ -44,8 +44,10 @@ pub fn level_set<F: Field + ?Sized>(
 /// field's value at the cell centre; each vertex is then moved onto the curve by Newton steps
 /// along the analytic gradient (a step that would leave the vertex's neighbourhood is
 /// rejected and the interpolated vertex kept). Curves that reach the edge of the grid are
-/// closed along the grid border (those border vertices are not projected).
-pub fn level_set_with<F: Field + ?Sized>(
+/// closed along the grid border (those border vertices are not projected). With the
+/// `parallel` feature the vertices are projected on rayon's workers (the same curves), hence
+/// `F: Sync`.
+pub fn level_set_with<F: Field + Sync + ?Sized>(
     field: &F,
     raster: &Array2<f64>,
     grid: &Grid,
@@ -164,6 +166,17 @@ pub fn level_set_with<F: Field + ?Sized>(
         }
         p
     };
+    // every vertex projected once, independently (on rayon's workers with `parallel`)
+    let place =
+        |&(id, (p, proj)): &(i64, (Point2<f64>, bool))| (id, if proj { project(p) } else { p });
+    let vertices: Vec<(i64, (Point2<f64>, bool))> = points.into_iter().collect();
+    #[cfg(feature = "parallel")]
+    let placed: HashMap<i64, Point2<f64>> = {
+        use rayon::prelude::*;
+        vertices.par_iter().map(place).collect()
+    };
+    #[cfg(not(feature = "parallel"))]
+    let placed: HashMap<i64, Point2<f64>> = vertices.iter().map(place).collect();
     let mut out = Vec::new();
     let mut visited: HashMap<i64, ()> = HashMap::new();
     for &s in &starts {
@@ -176,8 +189,8 @@ pub fn level_set_with<F: Field + ?Sized>(
             if visited.insert(cur, ()).is_some() {
                 break;
             }
-            if let Some(&(p, proj)) = points.get(&cur) {
-                ring.push(if proj { project(p) } else { p });
+            if let Some(&p) = placed.get(&cur) {
+                ring.push(p);
             }
             match next.get(&cur) {
                 Some(&n) => cur = n,
