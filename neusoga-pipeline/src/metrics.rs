@@ -249,12 +249,24 @@ impl<'a> SegmentIndex<'a> {
 
 fn directed(from: &[Segment], to: &[Segment], bounds: [f64; 4]) -> (f64, f64) {
     let pts = samples(from, SAMPLE_STEP);
-    let idx = SegmentIndex::new(to, bounds, 4.0);
+    // cells of 4 px, smaller where the segments are dense (about two per cell; at least 1 px,
+    // and at most 2²⁰ cells): the nearest distance does not depend on the cell size
+    let area = ((bounds[2] - bounds[0]) * (bounds[3] - bounds[1])).max(1.0);
+    let dense = 2.0 * (area / to.len().max(1) as f64).sqrt();
+    let cell = dense
+        .clamp(1.0, 4.0)
+        .max((area / (1u64 << 20) as f64).sqrt());
+    let idx = SegmentIndex::new(to, bounds, cell);
+    // the distances on rayon's workers, summed in order (the same sums for any thread count)
+    let nearest = |&(p, _): &(Point2<f64>, f64)| idx.nearest(p);
+    let ds: Vec<f64> = {
+        use rayon::prelude::*;
+        pts.par_iter().map(nearest).collect()
+    };
     let mut max = 0.0f64;
     let mut sum = 0.0;
     let mut wsum = 0.0;
-    for (p, w) in pts {
-        let d = idx.nearest(p);
+    for (&(_, w), d) in pts.iter().zip(ds) {
         max = max.max(d);
         sum += d * w;
         wsum += w;
@@ -372,6 +384,45 @@ mod tests {
             .collect()];
         let d = curve_distance(m.view(), &shifted);
         assert!((d.hausdorff - 0.5).abs() < 1e-12, "{d:?}");
+    }
+
+    #[test]
+    fn dense_segments_agree_with_brute_force() {
+        // Noise: thousands of boundary segments on a small canvas, so the index uses cells of
+        // about 1 px; the distances must be those of the exhaustive search.
+        let mut st = 7u64;
+        let m = Array2::from_shape_fn((48, 48), |_| {
+            st ^= st << 13;
+            st ^= st >> 7;
+            st ^= st << 17;
+            (st >> 33) & 1 == 0
+        });
+        let ring = vec![vec![
+            Point2::new(3.3, 4.1),
+            Point2::new(44.2, 6.7),
+            Point2::new(40.5, 43.9),
+            Point2::new(5.2, 41.4),
+        ]];
+        let (obs, cur) = (boundary_segments(m.view()), ring_segments(&ring));
+        assert!(obs.len() > 1000, "{}", obs.len());
+        let brute = |from: &[Segment], to: &[Segment]| {
+            let (mut max, mut sum, mut wsum) = (0.0f64, 0.0, 0.0);
+            for (p, w) in samples(from, SAMPLE_STEP) {
+                let d = to
+                    .iter()
+                    .map(|s| seg_dist(p, s))
+                    .fold(f64::INFINITY, f64::min);
+                max = max.max(d);
+                sum += d * w;
+                wsum += w;
+            }
+            (max, sum / wsum)
+        };
+        let (f, b) = (brute(&obs, &cur), brute(&cur, &obs));
+        let d = segment_distance(&obs, &cur);
+        assert_eq!(d.observation_to_curve, f.0);
+        assert_eq!(d.curve_to_observation, b.0);
+        assert_eq!(d.mean, 0.5 * (f.1 + b.1));
     }
 
     #[test]
