@@ -844,17 +844,8 @@ impl Members for RunLabels {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::tests::random_mask;
     use proptest::prelude::*;
-
-    fn noise(rows: usize, cols: usize, seed: u64, density: u32) -> Array2<bool> {
-        let mut st = seed | 1;
-        Array2::from_shape_fn((rows, cols), |_| {
-            st ^= st << 13;
-            st ^= st >> 7;
-            st ^= st << 17;
-            (st >> 40) % 100 < density as u64
-        })
-    }
 
     /// Sets that meet only diagonally across a seam: one component under 8-connectivity (and
     /// its background two sets under 4), two under 4-connectivity.
@@ -887,7 +878,7 @@ mod tests {
             rows in 1usize..40, cols in 1usize..40, seed in any::<u64>(),
             density in 5u32..95, bands in 1usize..9, eight in any::<bool>(),
         ) {
-            let m = noise(rows, cols, seed, density);
+            let m = random_mask(rows, cols, density as f64 / 100.0, seed);
             let conn = if eight { Connectivity::Eight } else { Connectivity::Four };
             prop_assert_eq!(betti_banded(m.view(), conn, bands), betti_serial(m.view(), conn));
         }

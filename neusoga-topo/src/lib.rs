@@ -522,7 +522,8 @@ mod tests {
     use ndarray::Array2;
     use proptest::prelude::*;
 
-    fn random_mask(rows: usize, cols: usize, density: f64, seed: u64) -> Array2<bool> {
+    /// A random mask with about `density` of its pixels set (also used by other modules' tests).
+    pub(crate) fn random_mask(rows: usize, cols: usize, density: f64, seed: u64) -> Array2<bool> {
         let mut st = seed | 1;
         Array2::from_shape_fn((rows, cols), |_| {
             st ^= st << 13;
