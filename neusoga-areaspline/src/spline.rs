@@ -841,10 +841,11 @@ impl AreaSpline {
         Ok((mask, stats))
     }
 
-    /// For every band of `band` rows of `grid`, the edges (ascending) whose y-range grown by
-    /// `reach` meets the band's rows: `b.y + reach ≥ y(first row)` and `a.y − reach ≤ y(last
-    /// row)`. Each edge visits only the bands it meets (from an estimate of the first, corrected
-    /// by the same comparisons), not every band.
+    /// For every band of `band` rows of `grid`, the edges whose y-range grown by `reach` meets
+    /// the band's rows: `b.y + reach ≥ y(first row)` and `a.y − reach ≤ y(last row)`, in the
+    /// order of their left ends (`xmin`, then index), so that a row's crossings and intervals
+    /// come almost sorted. Each edge visits only the bands it meets (from an estimate of the
+    /// first, corrected by the same comparisons), not every band.
     fn band_edges(&self, grid: &Grid, band: usize, reach: f64) -> Vec<Vec<u32>> {
         let nb = grid.rows.div_ceil(band);
         let ys = |b: usize| {
@@ -880,6 +881,12 @@ impl AreaSpline {
                 }
                 b += 1;
             }
+        }
+        for l in &mut lists {
+            l.sort_unstable_by(|&i, &j| {
+                let (ei, ej) = (&self.edges[i as usize], &self.edges[j as usize]);
+                ei.xmin.total_cmp(&ej.xmin).then(i.cmp(&j))
+            });
         }
         lists
     }
@@ -939,7 +946,7 @@ impl AreaSpline {
         let mut tmp: Vec<(usize, usize)> = Vec::new();
         let mut squares: Vec<(usize, usize, u32)> = Vec::new();
         let mut ents: Vec<(u32, RowCtx, usize, usize)> = Vec::new();
-        let mut groups: Vec<(usize, f64)> = Vec::new();
+        let mut groups: Vec<(usize, u32, f64)> = Vec::new();
         let mut spans: Vec<(usize, i32)> = Vec::new();
         let mut local_sq: Vec<(usize, usize, u32)> = Vec::new();
         let mut active: Vec<(u32, RowCtx, usize, usize)> = Vec::new();
@@ -1101,14 +1108,15 @@ impl AreaSpline {
             groups.clear();
             for &(ei, ctx, _, c_far) in &ents {
                 if c_far < cols && ctx.far != 0.0 {
-                    groups.push((c_far, self.edges[ei as usize].w * ctx.far));
+                    groups.push((c_far, ei, self.edges[ei as usize].w * ctx.far));
                 }
             }
-            groups.sort_by_key(|g| g.0); // stable: edge order within a column
+            // edge order within a column (the edges come in the band's x order)
+            groups.sort_unstable_by_key(|g| (g.0, g.1));
             let mut merged = 0;
             for j in 0..groups.len() {
                 if merged > 0 && groups[merged - 1].0 == groups[j].0 {
-                    groups[merged - 1].1 += groups[j].1;
+                    groups[merged - 1].2 += groups[j].2;
                 } else {
                     groups[merged] = groups[j];
                     merged += 1;
@@ -1117,8 +1125,8 @@ impl AreaSpline {
             groups.truncate(merged);
             let mut acc = 0.0;
             for g in &mut groups {
-                acc += g.1;
-                g.1 = acc;
+                acc += g.2;
+                g.2 = acc;
             }
             // the samples to evaluate, left to right, with the edge contexts that overlap them
             // (a sweep: contexts sorted by their first column, samples ascending)
@@ -1153,7 +1161,7 @@ impl AreaSpline {
                 while gi < groups.len() && groups[gi].0 <= c {
                     gi += 1;
                 }
-                let acc = if gi == 0 { 0.0 } else { groups[gi - 1].1 };
+                let acc = if gi == 0 { 0.0 } else { groups[gi - 1].2 };
                 orow[c] = value + acc >= level;
             }
         }
