@@ -2,7 +2,8 @@
 //! live in `benches/benches/NAME.rs`).
 //!
 //! [`masks`] holds deterministic synthetic mask generators so that every area benchmarks the same
-//! kinds of input: a filled blob, thin strokes and the complement of the strokes; [`curves`]
+//! kinds of input: a filled blob, thin strokes and the complement of the strokes (and the
+//! pipeline benchmark's wavy blob and grid of strokes); [`curves`]
 //! holds the closed test curve of the contour benchmarks.
 
 pub mod masks {
@@ -167,6 +168,35 @@ pub mod masks {
         thin(n_rows, n_cols, seed).mapv(|v| !v)
     }
 
+    /// The pipeline benchmark's filled blob, `n × n`: a disc of radius about 0.38 n with a
+    /// wavy boundary (5 and 13 lobes) and two round holes (3 rings in all). Pixel `[r, c]` is
+    /// inside when its centre `(c + 0.5, r + 0.5)` is.
+    pub fn wavy_blob(n: usize) -> Array2<bool> {
+        let c = n as f64 / 2.0;
+        Array2::from_shape_fn((n, n), |(r, col)| {
+            let (x, y) = (col as f64 + 0.5 - c, r as f64 + 0.5 - c);
+            let a = y.atan2(x);
+            let rad = (x * x + y * y).sqrt();
+            let edge = 0.38 * n as f64 * (1.0 + 0.08 * (5.0 * a).sin() + 0.03 * (13.0 * a).cos());
+            let h1 = ((x - 0.12 * n as f64).powi(2) + y * y).sqrt() < 0.06 * n as f64;
+            let h2 = ((x + 0.15 * n as f64).powi(2) + (y - 0.1 * n as f64).powi(2)).sqrt()
+                < 0.04 * n as f64;
+            rad < edge && !h1 && !h2
+        })
+    }
+
+    /// The pipeline benchmark's thin strokes, `n × n`: a grid of 3-px lines every 64 px and two
+    /// families of 3-px diagonals, inside a margin of 0.1 n (about 350 holes at 1024²).
+    pub fn grid_strokes(n: usize) -> Array2<bool> {
+        Array2::from_shape_fn((n, n), |(r, c)| {
+            let m = 0.1 * n as f64;
+            let (x, y) = (c as f64, r as f64);
+            let inside = x > m && y > m && x < n as f64 - m && y < n as f64 - m;
+            inside
+                && (r % 64 < 3 || c % 64 < 3 || ((r + c) % 181) < 3 || ((r + 2 * n - c) % 233) < 3)
+        })
+    }
+
     #[cfg(test)]
     mod tests {
         use super::*;
@@ -189,6 +219,12 @@ pub mod masks {
             assert_eq!(thin(5, 0, 1).dim(), (5, 0));
             let tiny = blob(1, 1, 3);
             assert_eq!(tiny.dim(), (1, 1));
+            let w = wavy_blob(256);
+            assert!((0.35..0.5).contains(&density(&w)), "{}", density(&w));
+            assert!(w[[128, 128]] && !w[[0, 0]]);
+            let g = grid_strokes(256);
+            assert!((0.05..0.2).contains(&density(&g)), "{}", density(&g));
+            assert_eq!(wavy_blob(0).dim(), (0, 0));
         }
     }
 }

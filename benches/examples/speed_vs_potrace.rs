@@ -1,0 +1,219 @@
+//! The pipeline's speed goal checked against the potrace CLI on the same machine, in the same
+//! minutes: "a 1024² mask to a model (no artifacts written) in no more than twice the time the
+//! potrace CLI takes to trace the same bitmap".
+//!
+//! Shared virtual machines drift by 1.5–2× within minutes, so two timings taken a minute apart
+//! say little about their ratio. This probe interleaves finely: in every round and for every
+//! mask it times `K` runs of `potrace -s` on the mask's PBM (process start, reading and the
+//! SVG written included, as a user runs it), then `K` runs of [`Pipeline::run`] with the
+//! criterion benchmark's options (`PipelineOptions { metrics: false, field: false }`; the
+//! previous [`neusoga_pipeline::Abstraction`] is dropped inside the timing), then `K` potrace
+//! runs again, and takes the ratio of the pipeline's median to the mean of the two potrace
+//! medians around it. The result per mask is the median of the per-round ratios, with their
+//! range.
+//!
+//! Masks (1024², `neusoga_benches::masks`): the shared blob and thin strokes (seed 1) every
+//! benchmark uses, whose potrace timings match the issue's own figures (filled blob, thin
+//! strokes), and the pipeline benchmark's wavy blob and grid of strokes.
+//!
+//! Run: `cargo run --release -p neusoga-benches --example speed_vs_potrace [-- ROUNDS [K]]`
+//! (defaults 10 rounds, K = 9). Needs the `potrace` binary on `PATH` (Debian: `apt-get install
+//! potrace`); without it the probe says so and exits. Not part of the tests: results go to
+//! `docs/performance.md`.
+
+use ndarray::Array2;
+use neusoga_benches::masks;
+use neusoga_pipeline::observe::{Frame, Observation};
+use neusoga_pipeline::{Pipeline, PipelineOptions};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::Instant;
+
+/// Writes `mask` as a binary PBM (P4): one bit per pixel, most significant first, 1 = black =
+/// foreground (potrace traces the black pixels), rows padded to whole bytes.
+fn write_pbm(mask: &Array2<bool>, path: &Path) -> std::io::Result<()> {
+    let (rows, cols) = mask.dim();
+    let mut bytes = format!("P4\n{cols} {rows}\n").into_bytes();
+    for row in mask.outer_iter() {
+        let mut byte = 0u8;
+        for (c, &v) in row.iter().enumerate() {
+            byte |= u8::from(v) << (7 - c % 8);
+            if c % 8 == 7 {
+                bytes.push(byte);
+                byte = 0;
+            }
+        }
+        if cols % 8 != 0 {
+            bytes.push(byte);
+        }
+    }
+    std::fs::File::create(path)?.write_all(&bytes)
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+/// Median wall time of `k` runs of `potrace -s PBM -o SVG`, in ms.
+fn potrace_ms(pbm: &Path, svg: &Path, k: usize) -> Result<f64, String> {
+    let mut times = Vec::with_capacity(k);
+    for _ in 0..k {
+        let t = Instant::now();
+        let status = Command::new("potrace")
+            .arg("-s")
+            .arg(pbm)
+            .arg("-o")
+            .arg(svg)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .status()
+            .map_err(|e| format!("cannot run potrace: {e}"))?;
+        times.push(t.elapsed().as_secs_f64() * 1e3);
+        if !status.success() {
+            return Err(format!("potrace failed on {}: {status}", pbm.display()));
+        }
+    }
+    Ok(median(times))
+}
+
+/// Median wall time of `k` runs of the pipeline on `obs`, in ms.
+fn pipeline_ms(p: &mut Pipeline, obs: &Observation, k: usize) -> f64 {
+    let mut last = None;
+    let mut times = Vec::with_capacity(k);
+    for _ in 0..k {
+        let t = Instant::now();
+        drop(last.take());
+        last = Some(
+            p.run(obs)
+                .expect("the pipeline runs on the benchmark masks"),
+        );
+        times.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+    median(times)
+}
+
+struct Case {
+    name: &'static str,
+    obs: Observation,
+    pbm: PathBuf,
+    ratios: Vec<f64>,
+    ours: Vec<f64>,
+    potrace: Vec<f64>,
+}
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let rounds: usize = args
+        .next()
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(10)
+        .max(1);
+    let k: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(9).max(1);
+    if Command::new("potrace")
+        .arg("--version")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .is_err()
+    {
+        println!("skipped: no `potrace` on PATH (Debian: apt-get install potrace)");
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("neusoga-vs-potrace-{}", std::process::id()));
+    if let Err(e) = std::fs::create_dir_all(&dir) {
+        eprintln!("error: cannot create {}: {e}", dir.display());
+        std::process::exit(1);
+    }
+    let svg = dir.join("out.svg");
+    let inputs = [
+        ("shared blob", masks::blob(1024, 1024, 1)),
+        ("shared thin", masks::thin(1024, 1024, 1)),
+        ("wavy blob", masks::wavy_blob(1024)),
+        ("grid strokes", masks::grid_strokes(1024)),
+    ];
+    let mut cases = Vec::new();
+    for (name, mask) in inputs {
+        let pbm = dir.join(format!("{}.pbm", name.replace(' ', "_")));
+        if let Err(e) = write_pbm(&mask, &pbm) {
+            eprintln!("error: cannot write {}: {e}", pbm.display());
+            std::process::exit(1);
+        }
+        let obs = Observation {
+            mask,
+            image: None,
+            frame: Frame::identity(),
+            source: name.into(),
+            view: "image".into(),
+            input_points: 0,
+        };
+        cases.push(Case {
+            name,
+            obs,
+            pbm,
+            ratios: Vec::new(),
+            ours: Vec::new(),
+            potrace: Vec::new(),
+        });
+    }
+    let mut p = Pipeline::new(PipelineOptions {
+        metrics: false,
+        field: false,
+        ..PipelineOptions::default()
+    });
+    let result = (|| -> Result<(), String> {
+        // warm-up: page cache, allocator, rayon's threads
+        for c in &cases {
+            potrace_ms(&c.pbm, &svg, 2)?;
+            pipeline_ms(&mut p, &c.obs, 2);
+        }
+        println!("{rounds} rounds, {k} runs per timing; ms and ratio per round and mask:");
+        for round in 1..=rounds {
+            let mut line = format!("round {round:>2}:");
+            for c in &mut cases {
+                let before = potrace_ms(&c.pbm, &svg, k)?;
+                let ours = pipeline_ms(&mut p, &c.obs, k);
+                let after = potrace_ms(&c.pbm, &svg, k)?;
+                let pot = 0.5 * (before + after);
+                c.ratios.push(ours / pot);
+                c.ours.push(ours);
+                c.potrace.push(pot);
+                line.push_str(&format!(
+                    "  {} {ours:.1}/{pot:.1} = {:.2}×",
+                    c.name,
+                    ours / pot
+                ));
+            }
+            println!("{line}");
+        }
+        Ok(())
+    })();
+    let _ = std::fs::remove_dir_all(&dir);
+    if let Err(e) = result {
+        eprintln!("error: {e}");
+        std::process::exit(1);
+    }
+    println!();
+    println!("| 1024² mask | pipeline median (range), ms | potrace CLI median (range), ms | ratio median (range) | rounds ≤ 2× |");
+    println!("|---|---|---|---|---|");
+    for c in &cases {
+        let range = |v: &[f64]| {
+            let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            (lo, hi)
+        };
+        let (o0, o1) = range(&c.ours);
+        let (p0, p1) = range(&c.potrace);
+        let (r0, r1) = range(&c.ratios);
+        let met = c.ratios.iter().filter(|&&r| r <= 2.0).count();
+        println!(
+            "| {} | {:.1} ({o0:.1}–{o1:.1}) | {:.1} ({p0:.1}–{p1:.1}) | {:.2}× ({r0:.2}–{r1:.2}×) | {met} of {} |",
+            c.name,
+            median(c.ours.clone()),
+            median(c.potrace.clone()),
+            median(c.ratios.clone()),
+            c.ratios.len()
+        );
+    }
+}
