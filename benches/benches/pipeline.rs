@@ -6,21 +6,9 @@
 //! Run: `cargo bench -p neusoga-benches --bench pipeline`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use ndarray::Array2;
 use neusoga_benches::masks;
-use neusoga_pipeline::observe::{Frame, Observation};
+use neusoga_pipeline::observe::Observation;
 use neusoga_pipeline::{Pipeline, PipelineOptions};
-
-fn observation(mask: Array2<bool>, name: &str) -> Observation {
-    Observation {
-        mask,
-        image: None,
-        frame: Frame::identity(),
-        source: name.into(),
-        view: "image".into(),
-        input_points: 0,
-    }
-}
 
 fn options() -> PipelineOptions {
     PipelineOptions {
@@ -63,17 +51,23 @@ fn breakdown(name: &str, obs: &Observation) {
 
 fn bench(c: &mut Criterion) {
     let cases = [
-        ("blob", observation(masks::wavy_blob(1024), "blob")),
-        ("strokes", observation(masks::grid_strokes(1024), "strokes")),
+        (
+            "blob",
+            Observation::from_mask(masks::wavy_blob(1024), "blob"),
+        ),
+        (
+            "strokes",
+            Observation::from_mask(masks::grid_strokes(1024), "strokes"),
+        ),
         // the masks shared by every bench (`neusoga_benches::masks`, seed 1): 40 % blobs with
         // 115 rings, and 3-px random strokes (43 rings)
         (
             "shared_blob",
-            observation(masks::blob(1024, 1024, 1), "shared_blob"),
+            Observation::from_mask(masks::blob(1024, 1024, 1), "shared_blob"),
         ),
         (
             "shared_thin",
-            observation(masks::thin(1024, 1024, 1), "shared_thin"),
+            Observation::from_mask(masks::thin(1024, 1024, 1), "shared_thin"),
         ),
     ];
     for (name, obs) in &cases {

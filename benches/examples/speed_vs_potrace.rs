@@ -23,7 +23,7 @@
 
 use ndarray::Array2;
 use neusoga_benches::masks;
-use neusoga_pipeline::observe::{Frame, Observation};
+use neusoga_pipeline::observe::Observation;
 use neusoga_pipeline::{Pipeline, PipelineOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -79,7 +79,7 @@ fn potrace_ms(pbm: &Path, svg: &Path, k: usize) -> Result<f64, String> {
 }
 
 /// Median wall time of `k` runs of the pipeline on `obs`, in ms.
-fn pipeline_ms(p: &mut Pipeline, obs: &Observation, k: usize) -> f64 {
+fn pipeline_ms(p: &mut Pipeline, obs: &Observation, k: usize) -> Result<f64, String> {
     let mut last = None;
     let mut times = Vec::with_capacity(k);
     for _ in 0..k {
@@ -87,11 +87,11 @@ fn pipeline_ms(p: &mut Pipeline, obs: &Observation, k: usize) -> f64 {
         drop(last.take());
         last = Some(
             p.run(obs)
-                .expect("the pipeline runs on the benchmark masks"),
+                .map_err(|e| format!("the pipeline failed on {}: {e}", obs.source))?,
         );
         times.push(t.elapsed().as_secs_f64() * 1e3);
     }
-    median(times)
+    Ok(median(times))
 }
 
 struct Case {
@@ -133,47 +133,36 @@ fn main() {
         ("wavy blob", masks::wavy_blob(1024)),
         ("grid strokes", masks::grid_strokes(1024)),
     ];
-    let mut cases = Vec::new();
-    for (name, mask) in inputs {
-        let pbm = dir.join(format!("{}.pbm", name.replace(' ', "_")));
-        if let Err(e) = write_pbm(&mask, &pbm) {
-            eprintln!("error: cannot write {}: {e}", pbm.display());
-            std::process::exit(1);
-        }
-        let obs = Observation {
-            mask,
-            image: None,
-            frame: Frame::identity(),
-            source: name.into(),
-            view: "image".into(),
-            input_points: 0,
-        };
-        cases.push(Case {
-            name,
-            obs,
-            pbm,
-            ratios: Vec::new(),
-            ours: Vec::new(),
-            potrace: Vec::new(),
-        });
-    }
     let mut p = Pipeline::new(PipelineOptions {
         metrics: false,
         field: false,
         ..PipelineOptions::default()
     });
+    let mut cases = Vec::new();
     let result = (|| -> Result<(), String> {
+        for (name, mask) in inputs {
+            let pbm = dir.join(format!("{}.pbm", name.replace(' ', "_")));
+            write_pbm(&mask, &pbm).map_err(|e| format!("cannot write {}: {e}", pbm.display()))?;
+            cases.push(Case {
+                name,
+                obs: Observation::from_mask(mask, name),
+                pbm,
+                ratios: Vec::new(),
+                ours: Vec::new(),
+                potrace: Vec::new(),
+            });
+        }
         // warm-up: page cache, allocator, rayon's threads
         for c in &cases {
             potrace_ms(&c.pbm, &svg, 2)?;
-            pipeline_ms(&mut p, &c.obs, 2);
+            pipeline_ms(&mut p, &c.obs, 2)?;
         }
         println!("{rounds} rounds, {k} runs per timing; ms and ratio per round and mask:");
         for round in 1..=rounds {
             let mut line = format!("round {round:>2}:");
             for c in &mut cases {
                 let before = potrace_ms(&c.pbm, &svg, k)?;
-                let ours = pipeline_ms(&mut p, &c.obs, k);
+                let ours = pipeline_ms(&mut p, &c.obs, k)?;
                 let after = potrace_ms(&c.pbm, &svg, k)?;
                 let pot = 0.5 * (before + after);
                 c.ratios.push(ours / pot);

@@ -116,6 +116,33 @@ pub struct Observation {
     pub input_points: usize,
 }
 
+impl Observation {
+    /// An observation of `mask` alone, as [`load`] makes of a mask image: no image, the
+    /// identity frame (pixel units), view `image`, and `input_points` the mask's
+    /// [`boundary_pixels`].
+    ///
+    /// ```
+    /// use ndarray::Array2;
+    /// use neusoga_pipeline::observe::{boundary_pixels, Observation};
+    ///
+    /// let square = Array2::from_shape_fn((32, 32), |(r, c)| (8..24).contains(&r) && (8..24).contains(&c));
+    /// let obs = Observation::from_mask(square, "square");
+    /// assert_eq!((obs.source.as_str(), obs.view.as_str()), ("square", "image"));
+    /// assert_eq!(obs.input_points, boundary_pixels(&obs.mask)); // the 60 pixels of the outline
+    /// assert_eq!(obs.input_points, 60);
+    /// ```
+    pub fn from_mask(mask: Array2<bool>, source: impl Into<String>) -> Self {
+        Self {
+            input_points: boundary_pixels(&mask),
+            mask,
+            image: None,
+            frame: Frame::identity(),
+            source: source.into(),
+            view: "image".into(),
+        }
+    }
+}
+
 /// An input format (normally chosen from the file extension).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Format {
@@ -405,15 +432,7 @@ pub fn load(path: &Path, opts: &ObserveOptions) -> Result<Vec<Observation>, Obse
     let source = path.display().to_string();
     match format {
         Format::MaskImage => {
-            let mask = load_mask_image(path, opts)?;
-            let mut obs = Observation {
-                input_points: boundary_pixels(&mask),
-                mask,
-                image: None,
-                frame: Frame::identity(),
-                source,
-                view: "image".into(),
-            };
+            let mut obs = Observation::from_mask(load_mask_image(path, opts)?, source);
             attach_image(&mut obs, opts)?;
             Ok(vec![obs])
         }
