@@ -153,7 +153,7 @@ pub fn build_pipeline(a: &PipelineArgs) -> Result<Pipeline, CliError> {
 }
 
 #[cfg(feature = "sam")]
-fn sam_segmenter(a: &PipelineArgs) -> Result<Box<dyn neusoga_percept::Segmenter>, CliError> {
+fn sam_segmenter(a: &PipelineArgs) -> Result<Box<dyn neusoga_percept::Segmenter + Send>, CliError> {
     use neusoga_percept::{SamOptions, SamSegmenter};
     let env = |v: &str| std::env::var_os(v).map(PathBuf::from);
     let enc = a.sam_encoder.clone().or_else(|| env("NEUSOGA_SAM_ENCODER"));
@@ -169,7 +169,9 @@ fn sam_segmenter(a: &PipelineArgs) -> Result<Box<dyn neusoga_percept::Segmenter>
 }
 
 #[cfg(not(feature = "sam"))]
-fn sam_segmenter(_a: &PipelineArgs) -> Result<Box<dyn neusoga_percept::Segmenter>, CliError> {
+fn sam_segmenter(
+    _a: &PipelineArgs,
+) -> Result<Box<dyn neusoga_percept::Segmenter + Send>, CliError> {
     Err(CliError::BadInput(
         "--segmenter sam is not available: this neusoga was built without the `sam` feature (rebuild with --features sam)".into(),
     ))

@@ -129,3 +129,40 @@ fn runs_inside_a_callers_pool() {
         assert_eq!(inside.model_mask, outside.model_mask, "{threads}");
     }
 }
+
+/// Called from outside rayon's pool, a run moves onto one of its workers (so that no hand-over
+/// between the stages waits for a sleeping thread); a pipeline is `Send`, so it can also be
+/// moved to another thread and run there, with the same result.
+#[test]
+fn runs_on_a_pool_worker_and_moves_between_threads() {
+    use std::sync::{Arc, Mutex};
+    /// The identity, recording the rayon worker index of the thread it runs on.
+    struct WhereAmI(Arc<Mutex<Vec<Option<usize>>>>);
+    impl Segmenter for WhereAmI {
+        fn segment(&mut self, scene: &Scene<'_>) -> Result<Segmentation, PerceptError> {
+            self.0.lock().unwrap().push(rayon::current_thread_index());
+            IdentitySegmenter.segment(scene)
+        }
+        fn name(&self) -> &str {
+            "where-am-i"
+        }
+    }
+    let o = demo::demo_observations(128).unwrap()[0].clone();
+    let seen = Arc::new(Mutex::new(Vec::new()));
+    let mut p = Pipeline::new(PipelineOptions::default())
+        .with_segmenter(Box::new(WhereAmI(Arc::clone(&seen))));
+    assert_eq!(
+        rayon::current_thread_index(),
+        None,
+        "the test thread is no worker"
+    );
+    let here = p.run(&o).unwrap();
+    let there = std::thread::spawn(move || p.run(&o).unwrap())
+        .join()
+        .unwrap();
+    assert_eq!(here.model.to_json(), there.model.to_json());
+    assert_eq!(here.model_mask, there.model_mask);
+    let seen = seen.lock().unwrap();
+    assert_eq!(seen.len(), 2);
+    assert!(seen.iter().all(Option::is_some), "{seen:?}");
+}
