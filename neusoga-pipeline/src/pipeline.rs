@@ -56,7 +56,8 @@
 //! `Send`). There every task above and every parallel loop is pushed onto that worker's own
 //! queue: the other worker steals what it can, and what it has not taken the running worker
 //! does itself, so no hand-over waits for a sleeping thread to wake up (on the 2-core dev box
-//! that wait was up to ≈ 0.5 ms per hand-over; the runs became 3–11 % faster).
+//! that wait was up to ≈ 0.5 ms per hand-over; 1024² runs became 1–5 % faster, and 9–15 % on a
+//! grid of strokes, whose Betti check tries several radii).
 //!
 //! # Composition of parts
 //!
