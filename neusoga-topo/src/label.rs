@@ -6,9 +6,12 @@
 //! the label just above the first pixel). Components, holes, parents and Betti numbers are then
 //! resolved over the labels, not over the pixels: one linear pass over the mask in all.
 
+use std::sync::OnceLock;
+
 use ndarray::{Array2, ArrayView2};
 use serde::{Deserialize, Serialize};
 
+use crate::voids::{self, Void};
 use crate::Connectivity;
 
 /// Inclusive pixel bounding box, `[row, col]` indices.
@@ -449,6 +452,8 @@ pub struct RunLabels {
     row_start: Vec<usize>,
     pub(crate) components: Vec<Component>,
     pub(crate) holes: Vec<Hole>,
+    /// The holes' voids, computed on the first [`RunLabels::voids`].
+    voids: OnceLock<Vec<Void>>,
 }
 
 impl RunLabels {
@@ -476,6 +481,7 @@ impl RunLabels {
             row_start: s.row_start,
             components: res.components,
             holes: res.holes,
+            voids: OnceLock::new(),
         }
     }
 
@@ -491,6 +497,31 @@ impl RunLabels {
     /// The holes, in raster order of their first pixel.
     pub fn holes(&self) -> &[Hole] {
         &self.holes
+    }
+
+    /// The void of every hole (its deepest pixel, see [`Void`]), in hole order: what
+    /// [`extract_labelled`](crate::extract_labelled) reports as [`Topology::voids`](crate::Topology::voids).
+    ///
+    /// They depend on the labelling alone (not on the mask's EDT), so a caller can compute them
+    /// beside the EDT: the first call computes them (an EDT of the hole pixels, or of each
+    /// hole's bounding box when those are smaller), later calls and the extraction reuse them.
+    ///
+    /// ```
+    /// use ndarray::array;
+    /// use neusoga_topo::{Connectivity, RunLabels};
+    /// let ring = array![
+    ///     [true, true, true, true],
+    ///     [true, false, false, true],
+    ///     [true, true, true, true],
+    /// ];
+    /// let l = RunLabels::new(ring.view(), Connectivity::Eight);
+    /// let v = l.voids();
+    /// assert_eq!(v.len(), 1);
+    /// assert_eq!((v[0].hole, v[0].radius), (0, 1.0));
+    /// ```
+    pub fn voids(&self) -> &[Void] {
+        self.voids
+            .get_or_init(|| voids::voids((self.rows, self.cols), &self.holes, self))
     }
 
     /// `(rows, cols)` of the labelled mask.
@@ -663,6 +694,7 @@ fn betti_serial(mask: ArrayView2<bool>, conn: Connectivity) -> Betti {
 /// the `parallel` feature): the sets of each band are joined with those of the next where the
 /// runs of the band's last row and of the next band's first row touch (same value, under that
 /// value's connectivity); a set touches the border if any of its bands' sets does.
+#[cfg_attr(not(feature = "parallel"), allow(dead_code))]
 fn betti_banded(mask: ArrayView2<bool>, conn: Connectivity, bands: usize) -> Betti {
     let std = mask.as_standard_layout();
     let rows = std.nrows();
@@ -795,6 +827,12 @@ pub(crate) trait Members {
     fn hole_pixels(&self, hole: &Hole, f: &mut dyn FnMut(usize, usize));
     /// `true` exactly on the pixels of holes.
     fn hole_mask(&self) -> Array2<bool>;
+    /// Calls `f(hole, r, c0, c1)` for every run `c0..c1` of row `r` that lies in hole number
+    /// `hole`, rows in order and each row's runs left to right (so every hole's pixels come in
+    /// raster order).
+    fn hole_runs(&self, f: &mut dyn FnMut(usize, usize, usize, usize));
+    /// `true` on the background pixels inside `bbox` (a window of the mask's complement).
+    fn background_in(&self, bbox: &BoundingBox) -> Array2<bool>;
 }
 
 /// Calls `f(r, c)` for the pixels of `bbox` where `image` holds `id`, in raster order.
@@ -822,6 +860,26 @@ impl Members for Labelling {
     fn hole_mask(&self) -> Array2<bool> {
         self.hole_labels.mapv(|h| h != 0)
     }
+    fn hole_runs(&self, f: &mut dyn FnMut(usize, usize, usize, usize)) {
+        for (r, row) in self.hole_labels.rows().into_iter().enumerate() {
+            let mut c = 0;
+            while c < row.len() {
+                let h = row[c];
+                let c0 = c;
+                while c < row.len() && row[c] == h {
+                    c += 1;
+                }
+                if h != 0 {
+                    f(h as usize - 1, r, c0, c);
+                }
+            }
+        }
+    }
+    fn background_in(&self, b: &BoundingBox) -> Array2<bool> {
+        self.labels
+            .slice(ndarray::s![b.row_min..=b.row_max, b.col_min..=b.col_max])
+            .mapv(|k| k == 0)
+    }
 }
 
 impl Members for RunLabels {
@@ -838,6 +896,35 @@ impl Members for RunLabels {
     }
     fn hole_mask(&self) -> Array2<bool> {
         RunLabels::hole_mask(self)
+    }
+    fn hole_runs(&self, f: &mut dyn FnMut(usize, usize, usize, usize)) {
+        for r in 0..self.rows {
+            for run in self.row(r) {
+                if run.label & HOLE != 0 {
+                    let h = (run.label & !HOLE) as usize - 1;
+                    f(h, r, run.start as usize, run.end as usize);
+                }
+            }
+        }
+    }
+    fn background_in(&self, b: &BoundingBox) -> Array2<bool> {
+        let mut m = Array2::from_elem((b.height(), b.width()), false);
+        for r in b.row_min..=b.row_max.min(self.rows.saturating_sub(1)) {
+            let mut out = m.row_mut(r - b.row_min);
+            for run in self.row(r) {
+                let fg = run.label != 0 && run.label & HOLE == 0;
+                let (c0, c1) = (
+                    (run.start as usize).max(b.col_min),
+                    (run.end as usize).min(b.col_max + 1),
+                );
+                if !fg && c0 < c1 {
+                    for c in c0..c1 {
+                        out[c - b.col_min] = true;
+                    }
+                }
+            }
+        }
+        m
     }
 }
 

@@ -236,7 +236,9 @@ pub trait TopologyExtractor {
     fn extract(&self, mask: ArrayView2<bool>, edt: ArrayView2<f32>) -> Result<Topology, TopoError>;
 
     /// The connectivity under which this extractor can use a [`RunLabels`] computed
-    /// beforehand (e.g. beside the EDT), or `None` (the default) if it cannot.
+    /// beforehand (e.g. beside the EDT), or `None` (the default) if it cannot. A caller that
+    /// prepares one may also compute [`RunLabels::voids`] beforehand (they need no EDT); the
+    /// default extractor reuses them.
     fn labelling_connectivity(&self) -> Option<Connectivity> {
         None
     }
@@ -481,16 +483,17 @@ fn extract_runs(
     lab: &RunLabels,
     options: &TopologyOptions,
 ) -> Result<Topology, TopoError> {
-    // cores and voids depend only on the labelling: concurrently with `parallel`
+    // the voids depend only on the labelling (and may have been computed beside the EDT):
+    // concurrently with the cores under `parallel`
     #[cfg(feature = "parallel")]
     let (cores, voids) = rayon::join(
         || cores_with(mask, edt, &lab.components, lab, options),
-        || voids::voids(mask, &lab.holes, lab),
+        || lab.voids().to_vec(),
     );
     #[cfg(not(feature = "parallel"))]
     let (cores, voids) = (
         cores_with(mask, edt, &lab.components, lab, options),
-        voids::voids(mask, &lab.holes, lab),
+        lab.voids().to_vec(),
     );
     let medial_axis = if options.medial_axis {
         Some(medial_axis(mask, edt, &options.medial)?)
@@ -579,7 +582,7 @@ mod tests {
                 &topo.cores,
                 &cores_with_labels(mask.view(), edt.view(), &images, &options).unwrap()
             );
-            prop_assert_eq!(&topo.voids, &voids::voids(mask.view(), &images.holes, &images));
+            prop_assert_eq!(&topo.voids, &voids::voids(mask.dim(), &images.holes, &images));
             let labelled = extract_labelled(mask.view(), edt.view(), &runs, &options).unwrap();
             prop_assert_eq!(&labelled, &topo);
             let by_trait = DefaultExtractor::new(options)

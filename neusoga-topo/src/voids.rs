@@ -1,6 +1,5 @@
 //! Void nodes: the deepest point of every hole (maximum of the EDT of the complement).
 
-use ndarray::{s, Array2, ArrayView2};
 use serde::{Deserialize, Serialize};
 
 use crate::cores::pixel_center;
@@ -63,15 +62,19 @@ pub(crate) fn central(set: &[[usize; 2]]) -> Option<[usize; 2]> {
     best
 }
 
-/// One void per hole, in hole order. The EDT of the complement is computed on each hole's
-/// bounding box grown by one pixel (the nearest foreground pixel of a hole pixel always lies in
-/// it), or once on the whole image (of the hole pixels) when the boxes together are larger than
-/// the image.
-pub(crate) fn voids(mask: ArrayView2<bool>, holes: &[Hole], lab: &dyn Members) -> Vec<Void> {
-    if holes.is_empty() {
+/// One void per hole, in hole order, for a mask of `rows × cols` pixels. The EDT of the
+/// complement is computed on each hole's bounding box grown by one pixel (the nearest foreground
+/// pixel of a hole pixel always lies in it), or once on the whole image (of the hole pixels) when
+/// the boxes together are larger than the image; then one pass over the holes' runs finds every
+/// hole's deepest pixel.
+pub(crate) fn voids(
+    (rows, cols): (usize, usize),
+    holes: &[Hole],
+    lab: &(dyn Members + Sync),
+) -> Vec<Void> {
+    if holes.is_empty() || rows == 0 || cols == 0 {
         return Vec::new();
     }
-    let (rows, cols) = mask.dim();
     let grown = |b: &BoundingBox| BoundingBox {
         row_min: b.row_min.saturating_sub(1),
         col_min: b.col_min.saturating_sub(1),
@@ -85,38 +88,171 @@ pub(crate) fn voids(mask: ArrayView2<bool>, holes: &[Hole], lab: &dyn Members) -
             g.height() * g.width()
         })
         .sum();
-    let whole: Option<Array2<f32>> = if total > rows * cols {
+    voids_by((rows, cols), holes, lab, total > rows * cols)
+}
+
+/// [`voids`] with one EDT of the whole image (`whole`) or one per grown bounding box.
+fn voids_by(
+    (rows, cols): (usize, usize),
+    holes: &[Hole],
+    lab: &(dyn Members + Sync),
+    whole: bool,
+) -> Vec<Void> {
+    let grown = |b: &BoundingBox| BoundingBox {
+        row_min: b.row_min.saturating_sub(1),
+        col_min: b.col_min.saturating_sub(1),
+        row_max: (b.row_max + 1).min(rows - 1),
+        col_max: (b.col_max + 1).min(cols - 1),
+    };
+    let found: Vec<Option<([usize; 2], f32)>> = if whole {
         // Only the hole pixels as the transform's foreground: the exterior background counts as
         // a zero, which changes no hole pixel's distance (the lattice points of a disc around a
         // hole pixel that contains no foreground pixel are 4-connected background, so they lie
         // in that hole), and it keeps the transform's runs short.
-        Some(neusoga_edt::distance_transform(lab.hole_mask().view()))
+        let d = neusoga_edt::distance_transform(lab.hole_mask().view());
+        deepest_per_hole(holes.len(), lab, |r, c| d[[r, c]])
     } else {
-        None
-    };
-    let mut out = Vec::with_capacity(holes.len());
-    for h in holes {
-        let g = grown(&h.bbox);
-        let member = |f: &mut dyn FnMut(usize, usize)| lab.hole_pixels(h, f);
-        let found = match &whole {
-            Some(d) => deepest(member, |r, c| d[[r, c]]),
-            None => {
-                let crop = mask
-                    .slice(s![g.row_min..=g.row_max, g.col_min..=g.col_max])
-                    .mapv(|v| !v);
-                let d = neusoga_edt::distance_transform(crop.view());
-                deepest(member, |r, c| d[[r - g.row_min, c - g.col_min]])
-            }
+        let one = |h: &Hole| {
+            let g = grown(&h.bbox);
+            let d = neusoga_edt::distance_transform(lab.background_in(&g).view());
+            let member = |f: &mut dyn FnMut(usize, usize)| lab.hole_pixels(h, f);
+            deepest(member, |r, c| d[[r - g.row_min, c - g.col_min]])
         };
-        if let Some((pixel, radius)) = found {
-            out.push(Void {
+        #[cfg(feature = "parallel")]
+        {
+            use rayon::prelude::*;
+            holes.par_iter().map(one).collect()
+        }
+        #[cfg(not(feature = "parallel"))]
+        {
+            holes.iter().map(one).collect()
+        }
+    };
+    holes
+        .iter()
+        .zip(found)
+        .filter_map(|(h, f)| {
+            f.map(|(pixel, radius)| Void {
                 center: pixel_center(pixel),
                 pixel,
                 radius: radius as f64,
                 hole: h.id,
                 component: h.component,
+            })
+        })
+        .collect()
+}
+
+/// [`deepest`] for every hole at once, in one pass over the holes' runs.
+fn deepest_per_hole(
+    n: usize,
+    lab: &dyn Members,
+    value: impl Fn(usize, usize) -> f32,
+) -> Vec<Option<([usize; 2], f32)>> {
+    let mut best = vec![f32::NEG_INFINITY; n];
+    let mut ties: Vec<Vec<[usize; 2]>> = vec![Vec::new(); n];
+    lab.hole_runs(&mut |h, r, c0, c1| {
+        let (Some(b), Some(t)) = (best.get_mut(h), ties.get_mut(h)) else {
+            return;
+        };
+        for c in c0..c1 {
+            let v = value(r, c);
+            if v > *b {
+                *b = v;
+                t.clear();
+                t.push([r, c]);
+            } else if v == *b {
+                t.push([r, c]);
+            }
+        }
+    });
+    ties.iter()
+        .zip(best)
+        .map(|(t, b)| central(t).map(|p| (p, b)))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::label::label;
+    use crate::{Connectivity, RunLabels};
+    use ndarray::Array2;
+    use proptest::prelude::*;
+
+    /// The definition: per hole, the pixels at the largest distance to a foreground pixel
+    /// (brute force), the one closest to their centroid.
+    fn reference(
+        mask: &Array2<bool>,
+        hole_labels: &Array2<u32>,
+        n: usize,
+    ) -> Vec<([usize; 2], f32)> {
+        let fg: Vec<(i64, i64)> = mask
+            .indexed_iter()
+            .filter(|(_, &v)| v)
+            .map(|((r, c), _)| (r as i64, c as i64))
+            .collect();
+        (1..=n as u32)
+            .map(|h| {
+                let mut best = f32::NEG_INFINITY;
+                let mut ties = Vec::new();
+                for ((r, c), &l) in hole_labels.indexed_iter() {
+                    if l != h {
+                        continue;
+                    }
+                    let d2 = fg
+                        .iter()
+                        .map(|&(fr, fc)| (fr - r as i64).pow(2) + (fc - c as i64).pow(2))
+                        .min()
+                        .unwrap_or(i64::MAX);
+                    let d = (d2 as f32).sqrt();
+                    if d > best {
+                        best = d;
+                        ties.clear();
+                    }
+                    if d == best {
+                        ties.push([r, c]);
+                    }
+                }
+                (central(&ties).unwrap_or([0, 0]), best)
+            })
+            .collect()
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(150))]
+        /// Both ways of computing the distances (one EDT of the hole pixels, or one per grown
+        /// box) and both labellings give the definition's voids; lines of random slopes make
+        /// many holes whose boxes overlap.
+        #[test]
+        fn voids_match_the_definition(
+            rows in 3usize..28, cols in 3usize..28, lines in 1usize..6, seed in any::<u64>(),
+            eight in any::<bool>(),
+        ) {
+            let mut st = seed | 1;
+            let mut next = move || { st ^= st << 13; st ^= st >> 7; st ^= st << 17; st };
+            let params: Vec<(i64, i64, i64)> = (0..lines)
+                .map(|_| ((next() % 7) as i64 - 3, (next() % 7) as i64 - 3, (next() % 40) as i64))
+                .collect();
+            let mask = Array2::from_shape_fn((rows, cols), |(r, c)| {
+                let (r, c) = (r as i64, c as i64);
+                r == 0 || c == 0 || r + 1 == rows as i64 || c + 1 == cols as i64
+                    || params.iter().any(|&(a, b, k)| (a * r + b * c + k).rem_euclid(9) == 0)
             });
+            let conn = if eight { Connectivity::Eight } else { Connectivity::Four };
+            let images = label(mask.view(), conn);
+            let runs = RunLabels::new(mask.view(), conn);
+            let want = reference(&mask, &images.hole_labels, images.holes.len());
+            for whole in [false, true] {
+                for lab in [&images as &(dyn Members + Sync), &runs] {
+                    let got = voids_by(mask.dim(), &images.holes, lab, whole);
+                    prop_assert_eq!(got.len(), want.len());
+                    for (v, (p, d)) in got.iter().zip(&want) {
+                        prop_assert_eq!((v.pixel, v.radius), (*p, *d as f64), "whole {}", whole);
+                    }
+                }
+            }
+            prop_assert_eq!(runs.voids(), &voids((rows, cols), &images.holes, &images)[..]);
         }
     }
-    out
 }
