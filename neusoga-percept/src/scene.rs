@@ -248,7 +248,11 @@ pub fn is_partition(parts: &[Part], mask: ArrayView2<'_, bool>) -> bool {
         return false;
     }
     if let [only] = parts {
-        return only.mask.view() == mask;
+        // one memory comparison when both are in standard layout (the usual case)
+        return match (only.mask.as_slice(), mask.as_slice()) {
+            (Some(a), Some(b)) => a == b,
+            _ => only.mask.view() == mask,
+        };
     }
     let mut count = Array2::<u8>::zeros(mask.dim());
     for p in parts {
@@ -430,5 +434,34 @@ impl Segmenter for IdentitySegmenter {
 
     fn keeps_mask(&self) -> bool {
         true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ndarray::Array2;
+
+    fn part(mask: Array2<bool>) -> Part {
+        Part {
+            mask,
+            prompts: Vec::new(),
+            score: 1.0,
+            backend: "test".into(),
+        }
+    }
+
+    #[test]
+    fn one_part_is_a_partition_exactly_when_it_is_the_mask() {
+        let mask = Array2::from_shape_fn((5, 7), |(r, c)| (r * 7 + c) % 3 != 0);
+        assert!(is_partition(&[part(mask.clone())], mask.view()));
+        let mut other = mask.clone();
+        other[[4, 6]] = !other[[4, 6]];
+        assert!(!is_partition(&[part(other.clone())], mask.view()));
+        // a mask that is not in standard layout is compared element by element
+        let t = mask.t().to_owned();
+        assert!(is_partition(&[part(mask.clone())], t.t()));
+        assert!(!is_partition(&[part(other)], t.t()));
+        assert!(!is_partition(&[part(t.clone())], mask.view()));
     }
 }
