@@ -91,6 +91,10 @@ pub(crate) fn voids(
     voids_by((rows, cols), holes, lab, total > rows * cols)
 }
 
+/// Total area of the grown boxes from which their EDTs are computed in parallel.
+#[cfg(feature = "parallel")]
+const PARALLEL_AREA: usize = 1 << 16;
+
 /// [`voids`] with one EDT of the whole image (`whole`) or one per grown bounding box.
 fn voids_by(
     (rows, cols): (usize, usize),
@@ -118,10 +122,22 @@ fn voids_by(
             let member = |f: &mut dyn FnMut(usize, usize)| lab.hole_pixels(h, f);
             deepest(member, |r, c| d[[r - g.row_min, c - g.col_min]])
         };
+        // in parallel when the boxes are worth a task each (like the EDT's own threshold)
         #[cfg(feature = "parallel")]
         {
             use rayon::prelude::*;
-            holes.par_iter().map(one).collect()
+            let area: usize = holes
+                .iter()
+                .map(|h| {
+                    let g = grown(&h.bbox);
+                    g.height() * g.width()
+                })
+                .sum();
+            if area >= PARALLEL_AREA && holes.len() > 1 {
+                holes.par_iter().map(one).collect()
+            } else {
+                holes.iter().map(one).collect()
+            }
         }
         #[cfg(not(feature = "parallel"))]
         {
