@@ -75,20 +75,29 @@ pub(crate) fn voids(
     if holes.is_empty() || rows == 0 || cols == 0 {
         return Vec::new();
     }
-    let grown = |b: &BoundingBox| BoundingBox {
+    let whole = boxes_area((rows, cols), holes) > rows * cols;
+    voids_by((rows, cols), holes, lab, whole)
+}
+
+/// `b` grown by one pixel, within a `rows × cols` image (both at least 1).
+fn grown(b: &BoundingBox, (rows, cols): (usize, usize)) -> BoundingBox {
+    BoundingBox {
         row_min: b.row_min.saturating_sub(1),
         col_min: b.col_min.saturating_sub(1),
         row_max: (b.row_max + 1).min(rows - 1),
         col_max: (b.col_max + 1).min(cols - 1),
-    };
-    let total: usize = holes
+    }
+}
+
+/// Total area of the holes' grown bounding boxes.
+fn boxes_area(dims: (usize, usize), holes: &[Hole]) -> usize {
+    holes
         .iter()
         .map(|h| {
-            let g = grown(&h.bbox);
+            let g = grown(&h.bbox, dims);
             g.height() * g.width()
         })
-        .sum();
-    voids_by((rows, cols), holes, lab, total > rows * cols)
+        .sum()
 }
 
 /// Total area of the grown boxes from which their EDTs are computed in parallel.
@@ -102,12 +111,9 @@ fn voids_by(
     lab: &(dyn Members + Sync),
     whole: bool,
 ) -> Vec<Void> {
-    let grown = |b: &BoundingBox| BoundingBox {
-        row_min: b.row_min.saturating_sub(1),
-        col_min: b.col_min.saturating_sub(1),
-        row_max: (b.row_max + 1).min(rows - 1),
-        col_max: (b.col_max + 1).min(cols - 1),
-    };
+    if holes.is_empty() || rows == 0 || cols == 0 {
+        return Vec::new();
+    }
     let found: Vec<Option<([usize; 2], f32)>> = if whole {
         // Only the hole pixels as the transform's foreground: the exterior background counts as
         // a zero, which changes no hole pixel's distance (the lattice points of a disc around a
@@ -117,7 +123,7 @@ fn voids_by(
         deepest_per_hole(holes.len(), lab, |r, c| d[[r, c]])
     } else {
         let one = |h: &Hole| {
-            let g = grown(&h.bbox);
+            let g = grown(&h.bbox, (rows, cols));
             let d = neusoga_edt::distance_transform(lab.background_in(&g).view());
             let member = |f: &mut dyn FnMut(usize, usize)| lab.hole_pixels(h, f);
             deepest(member, |r, c| d[[r - g.row_min, c - g.col_min]])
@@ -126,14 +132,7 @@ fn voids_by(
         #[cfg(feature = "parallel")]
         {
             use rayon::prelude::*;
-            let area: usize = holes
-                .iter()
-                .map(|h| {
-                    let g = grown(&h.bbox);
-                    g.height() * g.width()
-                })
-                .sum();
-            if area >= PARALLEL_AREA && holes.len() > 1 {
+            if boxes_area((rows, cols), holes) >= PARALLEL_AREA && holes.len() > 1 {
                 holes.par_iter().map(one).collect()
             } else {
                 holes.iter().map(one).collect()
