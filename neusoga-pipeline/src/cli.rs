@@ -126,7 +126,8 @@ pub struct PipelineArgs {
     /// Kernel support radius R in px (default: chosen from the feature size and the error bound).
     #[arg(long, value_name = "R")]
     pub radius: Option<f64>,
-    /// Do not reduce R when the model's Betti numbers differ from the observation's.
+    /// Do not reduce R when the model's Betti numbers differ from the observation's (nor, in the
+    /// error-bounded mode, when the model's boundary strays more than 2E + √2 px from the mask's).
     #[arg(long)]
     pub no_betti_check: bool,
     /// How overlapping parts are combined.

@@ -4,6 +4,8 @@
 //! * [`boundary_segments`]: the observation's pixel boundary as unit "crack" segments between a
 //!   foreground pixel and a background pixel (or the outside of the image), in pixel coordinates
 //!   (DESIGN §3: pixel `(r, c)` is `[c, c+1] × [r, r+1]`).
+//! * [`far_boundary`]: a boundary pixel of one mask farther than a given reach from the other
+//!   mask's boundary (a discrete symmetric Hausdorff test between two masks' boundaries).
 //! * [`curve_distance`]: symmetric Hausdorff and mean distance between that pixel boundary and a
 //!   set of polylines (the curve F = 0). Both sets are sampled every [`SAMPLE_STEP`] px of arc
 //!   length and each sample's exact distance to the other set's segments is taken, so the
@@ -34,6 +36,155 @@ pub fn iou(a: ArrayView2<bool>, b: ArrayView2<bool>) -> f64 {
     } else {
         inter as f64 / union as f64
     }
+}
+
+/// A boundary pixel found by [`far_boundary`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct FarPixel {
+    /// `[row, col]` of the pixel.
+    pub pixel: [usize; 2],
+    /// Whether it is on the boundary of the first mask (`a`); else of the second.
+    pub in_first: bool,
+}
+
+/// A pixel on the boundary of one mask whose centre is farther than `reach` px from the centre
+/// of every boundary pixel of the other mask, if there is one: `None` exactly when the two
+/// boundaries are within `reach` of each other (a discrete symmetric Hausdorff test), or when
+/// the shapes differ or `reach` is not finite.
+///
+/// A boundary pixel is a pixel of the mask with a 4-neighbour outside the mask or outside the
+/// image. Two masks whose boundary curves are within `E` of each other have no such pixel for
+/// `reach = E + √2` (each boundary pixel is within about half a pixel diagonal of its curve); a
+/// part one of them does not have (a spike or a slit thinner than a model's kernel, a lost
+/// blob) gives one. Cost: one pass over both masks (equal stretches skipped 64 pixels at a time; row
+/// bands on rayon's workers for large masks) plus, around each pixel where they differ, a disc
+/// of radius `reach` (elsewhere the two boundaries coincide). The pixel reported is the first
+/// found in raster order of the differing pixels it borders, so it does not depend on the
+/// number of threads.
+///
+/// ```
+/// use ndarray::Array2;
+/// use neusoga_pipeline::metrics::far_boundary;
+/// let mut obs = Array2::from_elem((9, 30), false);
+/// for c in 2..28 {
+///     obs[[4, c]] = true; // a one-pixel line
+/// }
+/// let mut model = obs.clone();
+/// assert_eq!(far_boundary(obs.view(), model.view(), 2.0), None);
+/// for c in 20..28 {
+///     model[[4, c]] = false; // the model stops 8 px short
+/// }
+/// let far = far_boundary(obs.view(), model.view(), 2.0).unwrap();
+/// assert_eq!((far.pixel, far.in_first), ([4, 22], true));
+/// assert_eq!(far_boundary(obs.view(), model.view(), 8.0), None);
+/// // a one-pixel slit the model fills: its sides are far from the model's boundary
+/// let slit = Array2::from_shape_fn((20, 20), |(r, c)| !(c == 10 && (3..17).contains(&r)));
+/// let filled = Array2::from_elem((20, 20), true);
+/// assert!(far_boundary(slit.view(), filled.view(), 2.0).is_some());
+/// ```
+pub fn far_boundary(a: ArrayView2<bool>, b: ArrayView2<bool>, reach: f64) -> Option<FarPixel> {
+    let (rows, cols) = a.dim();
+    let bands = if rows * cols >= 1 << 16 {
+        (2 * rayon::current_num_threads()).clamp(1, rows.max(1))
+    } else {
+        1
+    };
+    far_boundary_in(a, b, reach, bands)
+}
+
+/// [`far_boundary`] with the rows cut into `bands` bands.
+fn far_boundary_in(
+    a: ArrayView2<bool>,
+    b: ArrayView2<bool>,
+    reach: f64,
+    bands: usize,
+) -> Option<FarPixel> {
+    if a.dim() != b.dim() || !reach.is_finite() {
+        return None;
+    }
+    let (rows, cols) = a.dim();
+    let (a, b) = (a.as_standard_layout(), b.as_standard_layout());
+    let (Some(x), Some(y)) = (a.as_slice(), b.as_slice()) else {
+        return None;
+    };
+    let on_boundary = |m: &[bool], r: usize, c: usize| {
+        let i = r * cols + c;
+        m[i] && (r == 0
+            || c == 0
+            || r + 1 == rows
+            || c + 1 == cols
+            || !m[i - cols]
+            || !m[i + cols]
+            || !m[i - 1]
+            || !m[i + 1])
+    };
+    // offsets within the reach, nearest first (the usual answer is found at once)
+    let k = reach.max(0.0).floor() as isize;
+    let mut offsets: Vec<(isize, isize)> = (-k..=k)
+        .flat_map(|dr| (-k..=k).map(move |dc| (dr, dc)))
+        .filter(|&(dr, dc)| ((dr * dr + dc * dc) as f64) <= reach * reach)
+        .collect();
+    offsets.sort_by_key(|&(dr, dc)| dr * dr + dc * dc);
+    let near = |m: &[bool], r: usize, c: usize| {
+        offsets.iter().any(|&(dr, dc)| {
+            let (rr, cc) = (r as isize + dr, c as isize + dc);
+            rr >= 0
+                && cc >= 0
+                && (rr as usize) < rows
+                && (cc as usize) < cols
+                && on_boundary(m, rr as usize, cc as usize)
+        })
+    };
+    // a boundary pixel of one mask whose 4-neighbourhood holds no difference is a boundary
+    // pixel of the other too: only the neighbourhoods of differences need a look
+    let far_at = |r: usize, c: usize| {
+        let in_first = on_boundary(x, r, c) && !near(y, r, c);
+        (in_first || (on_boundary(y, r, c) && !near(x, r, c))).then_some(FarPixel {
+            pixel: [r, c],
+            in_first,
+        })
+    };
+    // the rows in bands on rayon's workers; the first band (in order) with a far pixel decides
+    let band = |rows_range: std::ops::Range<usize>| -> Option<FarPixel> {
+        const CHUNK: usize = 64;
+        let (lo, hi) = (rows_range.start * cols, rows_range.end * cols);
+        let (xb, yb) = (&x[lo..hi], &y[lo..hi]);
+        for (k, (cx, cy)) in xb.chunks(CHUNK).zip(yb.chunks(CHUNK)).enumerate() {
+            // a branch-free fold, which vectorises (a slice comparison would call `memcmp`)
+            if !cx.iter().zip(cy).fold(false, |d, (u, v)| d | (u != v)) {
+                continue;
+            }
+            for (j, (&u, &v)) in cx.iter().zip(cy).enumerate() {
+                if u == v {
+                    continue;
+                }
+                let i = lo + k * CHUNK + j;
+                let (r, c) = (i / cols, i % cols);
+                let around = [
+                    Some((r, c)),
+                    r.checked_sub(1).map(|r| (r, c)),
+                    (r + 1 < rows).then_some((r + 1, c)),
+                    c.checked_sub(1).map(|c| (r, c)),
+                    (c + 1 < cols).then_some((r, c + 1)),
+                ];
+                if let Some(f) = around
+                    .into_iter()
+                    .flatten()
+                    .find_map(|(pr, pc)| far_at(pr, pc))
+                {
+                    return Some(f);
+                }
+            }
+        }
+        None
+    };
+    use rayon::prelude::*;
+    let bands = bands.clamp(1, rows.max(1));
+    let per = rows.div_ceil(bands);
+    (0..bands)
+        .into_par_iter()
+        .map(|k| k * per..((k + 1) * per).min(rows))
+        .find_map_first(band)
 }
 
 /// `{field ≥ level}` as a mask.
@@ -353,6 +504,162 @@ mod tests {
 
     fn square(n: usize, a: usize, b: usize) -> Array2<bool> {
         Array2::from_shape_fn((n, n), |(r, c)| r >= a && r < b && c >= a && c < b)
+    }
+
+    /// The definition behind [`far_boundary`]: every boundary pixel of each mask, and whether
+    /// one is farther than `reach` from all boundary pixels of the other.
+    fn far_brute(a: &Array2<bool>, b: &Array2<bool>, reach: f64) -> Vec<FarPixel> {
+        let (rows, cols) = a.dim();
+        let boundary = |m: &Array2<bool>| -> Vec<(usize, usize)> {
+            m.indexed_iter()
+                .filter(|&((r, c), &v)| {
+                    let out = |dr: isize, dc: isize| {
+                        let (rr, cc) = (r as isize + dr, c as isize + dc);
+                        rr < 0
+                            || cc < 0
+                            || rr >= rows as isize
+                            || cc >= cols as isize
+                            || !m[[rr as usize, cc as usize]]
+                    };
+                    v && (out(-1, 0) || out(1, 0) || out(0, -1) || out(0, 1))
+                })
+                .map(|(p, _)| p)
+                .collect()
+        };
+        let (ba, bb) = (boundary(a), boundary(b));
+        let far = |from: &[(usize, usize)], to: &[(usize, usize)], in_first: bool| {
+            from.iter()
+                .filter(|&&(r, c)| {
+                    !to.iter().any(|&(rr, cc)| {
+                        (rr as f64 - r as f64).powi(2) + (cc as f64 - c as f64).powi(2)
+                            <= reach * reach
+                    })
+                })
+                .map(|&(r, c)| FarPixel {
+                    pixel: [r, c],
+                    in_first,
+                })
+                .collect::<Vec<_>>()
+        };
+        let mut v = far(&ba, &bb, true);
+        v.extend(far(&bb, &ba, false));
+        v
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(600))]
+        /// Masks made of rectangles, the second with a few one-pixel lines toggled (spikes,
+        /// slits, cut-off ends, as a model loses them), integer and fractional reaches.
+        #[test]
+        fn far_boundary_matches_the_definition(
+            rows in 1usize..24, cols in 1usize..70, seed in proptest::prelude::any::<u64>(),
+            rects in 0usize..4, lines in 0usize..4, reach_k in 0u32..10, fractional in proptest::prelude::any::<bool>(),
+        ) {
+            let mut st = seed | 1;
+            let mut next = move |n: usize| {
+                st ^= st << 13; st ^= st >> 7; st ^= st << 17;
+                (st % n.max(1) as u64) as usize
+            };
+            let mut a = Array2::from_elem((rows, cols), false);
+            for _ in 0..rects {
+                let (r0, c0) = (next(rows), next(cols));
+                let (h, w) = (1 + next(rows - r0), 1 + next(cols - c0));
+                a.slice_mut(ndarray::s![r0..r0 + h, c0..c0 + w]).fill(true);
+            }
+            let mut b = a.clone();
+            for _ in 0..lines {
+                let (r, c, len, down) = (next(rows), next(cols), 1 + next(10), next(2) == 0);
+                for k in 0..len {
+                    let (rr, cc) = if down { (r + k, c) } else { (r, c + k) };
+                    if rr < rows && cc < cols {
+                        b[[rr, cc]] = !b[[rr, cc]];
+                    }
+                }
+            }
+            let reach = if fractional { reach_k as f64 * 0.45 } else { (reach_k / 2) as f64 };
+            let want = far_brute(&a, &b, reach);
+            let got = far_boundary(a.view(), b.view(), reach);
+            proptest::prop_assert_eq!(got.is_some(), !want.is_empty(), "{:?} {:?}", got, want);
+            if let Some(p) = got {
+                proptest::prop_assert!(want.contains(&p), "{:?} not in {:?}", p, want);
+            }
+            // the other way round, and any memory layout
+            let swapped = far_boundary(b.view(), a.view(), reach);
+            proptest::prop_assert_eq!(swapped.is_some(), got.is_some());
+            let (at, bt) = (a.t().to_owned(), b.t().to_owned());
+            proptest::prop_assert_eq!(far_boundary(at.t(), bt.t(), reach), got);
+        }
+    }
+
+    #[test]
+    fn far_boundary_bands_do_not_change_the_answer() {
+        let mut st = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move |n: usize| {
+            st ^= st << 13;
+            st ^= st >> 7;
+            st ^= st << 17;
+            (st % n as u64) as usize
+        };
+        for case in 0..40 {
+            let (rows, cols) = (40 + next(200), 40 + next(200));
+            let a = Array2::from_shape_fn((rows, cols), |(r, c)| {
+                let (y, x) = (r as f64 - rows as f64 / 2.0, c as f64 - cols as f64 / 2.0);
+                x * x + y * y < (rows.min(cols) as f64 / 3.0).powi(2)
+            });
+            let mut b = a.clone();
+            for _ in 0..case % 6 {
+                let (r, c, len, down) = (next(rows), next(cols), 1 + next(30), next(2) == 0);
+                for k in 0..len {
+                    let (rr, cc) = if down { (r + k, c) } else { (r, c + k) };
+                    if rr < rows && cc < cols {
+                        b[[rr, cc]] = !b[[rr, cc]];
+                    }
+                }
+            }
+            let reach = [0.0, 1.0, 2.0, 3.41][case % 4];
+            let one = far_boundary_in(a.view(), b.view(), reach, 1);
+            for bands in [2, 3, 7, rows] {
+                assert_eq!(
+                    far_boundary_in(a.view(), b.view(), reach, bands),
+                    one,
+                    "case {case}"
+                );
+            }
+            assert_eq!(
+                one.is_some(),
+                !far_brute(&a, &b, reach).is_empty(),
+                "case {case}"
+            );
+        }
+    }
+
+    #[test]
+    fn far_boundary_edge_cases() {
+        let a = square(6, 1, 4);
+        assert_eq!(far_boundary(a.view(), square(7, 1, 4).view(), 1.0), None);
+        assert_eq!(far_boundary(a.view(), a.view(), f64::NAN), None);
+        let e = Array2::from_elem((6, 6), false);
+        // no boundary within any reach in an empty mask
+        assert!(far_boundary(a.view(), e.view(), 100.0).is_some());
+        assert_eq!(far_boundary(e.view(), e.view(), 0.0), None);
+        // a cut one pixel from the image border: the far pixels lie on one side of it only, and
+        // are found from the cut's pixels in each of the four directions
+        let (rows, cols) = (8, 12);
+        let full = Array2::from_elem((rows, cols), true);
+        // (cut row or column, its index, the far pixel expected)
+        let cuts = [
+            (true, rows - 2, [rows - 3, 2]),
+            (true, 1, [2, 2]),
+            (false, cols - 2, [2, cols - 3]),
+            (false, 1, [2, 2]),
+        ];
+        for (is_row, at, want) in cuts {
+            let a =
+                Array2::from_shape_fn((rows, cols), |(r, c)| (if is_row { r } else { c }) != at);
+            let f = far_boundary(a.view(), full.view(), 1.0).unwrap();
+            assert_eq!((f.pixel, f.in_first), (want, true));
+            assert_eq!(far_boundary(a.view(), full.view(), 2.0), None);
+        }
     }
 
     #[test]

@@ -31,11 +31,18 @@
 //! polygons) are compared with the observation's. If they differ, the candidates
 //! R₀·[`PipelineOptions::radius_step`]^k down to [`PipelineOptions::min_radius`] are searched
 //! for the first (largest) radius that keeps them: R₁ next, then the floor, then bisection over
-//! k between them. In the error-bounded mode, if even the floor loses features, stage G is
-//! rerun with every ring keeping its traced contour (exactly collinear points removed: the
-//! same polygon, whose pixel centres stay inside at R ≤ 1/2 px) and the search repeated;
-//! otherwise (or if that fails too) the floor is kept and the losses are reported. The report
-//! says which radii were tried, which was chosen and why.
+//! k between them. In the error-bounded mode the check also compares the two masks' boundaries:
+//! every boundary pixel of the observation and of `{G ≥ 1/2}` must lie within 2E + √2 px of a
+//! boundary pixel of the other mask ([`metrics::far_boundary`]: E for stage G's tolerances, E for
+//! the kernel's, half a pixel diagonal of quantisation per mask), so a spike, a slit or a sliver
+//! thinner than the kernel, which G smooths away without changing the Betti numbers, makes the
+//! search go on to smaller radii (it finds lost parts; it does not enforce E itself, which
+//! stage G's fit may exceed by a fraction of a pixel on thin strokes, where smaller radii would
+//! not help). If even the floor loses features, stage G is rerun with every ring keeping its
+//! traced contour (exactly collinear points removed: the same polygon, whose pixel centres stay
+//! inside at R ≤ 1/2 px) and the search repeated; otherwise (or if that fails too) the floor is
+//! kept and the losses are reported. The report says which radii were tried, which was chosen
+//! and why.
 //!
 //! # Concurrency
 //!
@@ -170,7 +177,9 @@ pub struct PipelineOptions {
     pub min_radius: f64,
     /// Factor applied to R at each Betti-check step. Default 0.75.
     pub radius_step: f64,
-    /// Compare Betti numbers and reduce R until they agree. Default `true`.
+    /// Compare the Betti numbers of `{G ≥ 1/2}` with the observation's and reduce R until
+    /// they agree; in the error-bounded mode also until the two masks' boundaries lie within
+    /// 2E + √2 px of each other ([`metrics::far_boundary`]). Default `true`.
     pub betti_check: bool,
     /// Composition of overlapping parts. Default [`Overlap::SmoothUnion`].
     pub overlap: Overlap,
@@ -880,8 +889,9 @@ impl Pipeline {
         };
         let (mut model, mut field_g, mut model_mask, mut kernel, ok) =
             search(&part_rings, target, &mut tried, first)?;
-        // Error-bounded mode: if the fitted control polygons lost the topology at every radius
-        // down to the floor (a pinched neck or slit the Betti check cannot restore), stage G
+        // Error-bounded mode: if the fitted control polygons lost the topology (or a part thinner
+        // than the kernel) at every radius down to the floor (a pinched neck or slit the check
+        // cannot restore), stage G
         // again with every ring kept as traced, whose pixel centres stay inside at R ≤ 1/2 px.
         let mut traced_fallback = false;
         let mut extra_geometry = 0.0;
@@ -927,8 +937,14 @@ impl Pipeline {
                     format!("feature size: R = {rf:.3} px, the smallest core radius (error budget allowed {re:.3})")
                 };
                 if tried.len() > 1 {
+                    let check = match boundary_reach(&self.options) {
+                        Some(reach) => format!(
+                            "the Betti and boundary check (boundaries within 2E + √2 = {reach:.2} px of each other)"
+                        ),
+                        None => "the Betti check".to_string(),
+                    };
                     s.push_str(&format!(
-                        "; the Betti check tried {} radii (R·{}^k down to {}: next step, floor, bisection) and chose R = {:.3}",
+                        "; {check} tried {} radii (R·{}^k down to {}: next step, floor, bisection) and chose R = {:.3}",
                         tried.len(),
                         self.options.radius_step,
                         self.options.min_radius,
@@ -974,7 +990,23 @@ impl Pipeline {
             } else {
                 boundary_pixels
             };
-            let lost = lost_features(&topology, &geometry, &model_mask, betti_model);
+            let mut lost = lost_features(&topology, &geometry, &model_mask, betti_model);
+            if let Some(reach) = boundary_reach(&self.options) {
+                if let Some(f) = metrics::far_boundary(mask.view(), model_mask.view(), reach) {
+                    let (what, other) = if f.in_first {
+                        ("observation's", "model's {G ≥ 1/2}")
+                    } else {
+                        ("model's {G ≥ 1/2}", "observation's")
+                    };
+                    let [r, c] = f.pixel;
+                    lost.push(format!(
+                        "boundary: pixel ({:.1}, {:.1}) on the {what} boundary is more than 2E + √2 = {reach:.2} px from the {other} boundary at every radius tried (a part thinner than the kernel, R = {:.3} px)",
+                        c as f64 + 0.5,
+                        r as f64 + 0.5,
+                        kernel.radius()
+                    ));
+                }
+            }
             metrics_out = Some(Metrics {
                 iou: metrics::iou(mask.view(), model_mask.view()),
                 distance: dist.hausdorff.is_finite().then_some(dist),
@@ -1153,8 +1185,25 @@ fn synthesise(
     // {G ≥ 1/2} directly: G is evaluated only near the control polygons
     let field = model.field()?;
     let model_mask = field.sample_mask(grid, LEVEL)?;
-    let ok = !options.betti_check || betti_numbers(model_mask.view(), conn) == target;
+    // the Betti numbers and the boundary check, concurrently
+    let (betti_ok, boundary_ok) = rayon::join(
+        || !options.betti_check || betti_numbers(model_mask.view(), conn) == target,
+        || {
+            boundary_reach(options).is_none_or(|reach| {
+                metrics::far_boundary(obs.mask.view(), model_mask.view(), reach).is_none()
+            })
+        },
+    );
+    let ok = betti_ok && boundary_ok;
     Ok((model, field, model_mask, kernel, ok))
+}
+
+/// The reach of the boundary check, `2E + √2` px: with the check on in the error-bounded mode,
+/// a synthesis passes only if the boundaries of the observation and of `{G ≥ 1/2}` lie within
+/// it of each other ([`metrics::far_boundary`]); `None` otherwise.
+fn boundary_reach(options: &PipelineOptions) -> Option<f64> {
+    (options.betti_check && options.preset == Preset::ErrorBounded)
+        .then_some(2.0 * options.max_error + std::f64::consts::SQRT_2)
 }
 
 /// `a == b`, as one memory comparison when both are in standard layout.

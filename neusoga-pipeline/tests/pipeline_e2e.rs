@@ -274,3 +274,66 @@ fn a_mask_without_background_is_the_whole_canvas() {
         }
     }
 }
+
+/// A disc with a one-pixel spike: G smooths the spike away at the error budget's radius without
+/// changing the Betti numbers, so only the boundary check sees it and reduces R.
+#[test]
+fn a_thin_spike_is_kept_by_the_boundary_check() {
+    let mask = ndarray::Array2::from_shape_fn((96, 128), |(r, c)| {
+        let (y, x) = (r as f64 - 47.5, c as f64 - 40.5);
+        x * x + y * y < 25.0 * 25.0 || (r == 48 && (60..100).contains(&c))
+    });
+    let obs = Observation::from_mask(mask, "spike");
+    let with = Pipeline::new(PipelineOptions::default()).run(&obs).unwrap();
+    let without = Pipeline::new(PipelineOptions {
+        betti_check: false,
+        ..Default::default()
+    })
+    .run(&obs)
+    .unwrap();
+    let (m, m0) = (with.metrics.unwrap(), without.metrics.unwrap());
+    let (h, h0) = (
+        m.distance.unwrap().hausdorff,
+        m0.distance.unwrap().hausdorff,
+    );
+    eprintln!(
+        "spike: with the check R {:.3} hausdorff {h:.2} iou {:.4} points {}; without R {:.3} hausdorff {h0:.2}",
+        with.kernel.radius, m.iou, m.control_points, without.kernel.radius
+    );
+    // Measured: without the check R = 2.174 and the spike's end is 15.3 px from F = 0; with it
+    // R = 1.630, Hausdorff 2.14 px, and the whole spike is inside {G ≥ 1/2}.
+    assert!(
+        h0 > 10.0,
+        "without the check the spike should be lost: {h0}"
+    );
+    assert!(h < 2.5, "hausdorff {h}");
+    assert!(with.kernel.radius < without.kernel.radius);
+    assert!(
+        with.kernel.reason.contains("boundary check"),
+        "{}",
+        with.kernel.reason
+    );
+    assert!(m.lost.is_empty(), "{:?}", m.lost);
+    assert_eq!(
+        neusoga_pipeline::metrics::far_boundary(
+            obs.mask.view(),
+            with.model_mask.view(),
+            2.0 + std::f64::consts::SQRT_2
+        ),
+        None
+    );
+    // a floor above the radius the spike needs: the losses are reported
+    let floor = Pipeline::new(PipelineOptions {
+        min_radius: 2.5,
+        ..Default::default()
+    })
+    .run(&obs)
+    .unwrap();
+    let lost = floor.metrics.unwrap().lost;
+    assert!(
+        lost.iter().any(
+            |l| l.starts_with("boundary: pixel") && l.contains("on the observation's boundary")
+        ),
+        "{lost:?}"
+    );
+}
