@@ -891,8 +891,8 @@ impl Pipeline {
             search(&part_rings, target, &mut tried, first)?;
         // Error-bounded mode: if the fitted control polygons lost the topology (or a part thinner
         // than the kernel) at every radius down to the floor (a pinched neck or slit the check
-        // cannot restore), stage G
-        // again with every ring kept as traced, whose pixel centres stay inside at R ≤ 1/2 px.
+        // cannot restore), stage G again with every ring kept as traced, whose pixel centres
+        // stay inside at R ≤ 1/2 px.
         let mut traced_fallback = false;
         let mut extra_geometry = 0.0;
         if !ok
