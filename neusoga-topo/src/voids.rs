@@ -64,9 +64,9 @@ pub(crate) fn central(set: &[[usize; 2]]) -> Option<[usize; 2]> {
 
 /// One void per hole, in hole order, for a mask of `rows × cols` pixels. The EDT of the
 /// complement is computed on each hole's bounding box grown by one pixel (the nearest foreground
-/// pixel of a hole pixel always lies in it), or once on the whole image (of the hole pixels) when
-/// the boxes together are larger than the image; then one pass over the holes' runs finds every
-/// hole's deepest pixel.
+/// pixel of a hole pixel always lies in it), then the hole's pixels are scanned; or, when the
+/// boxes together are larger than the image, once on the whole image (of the hole pixels), then
+/// one pass over the holes' runs finds every hole's deepest pixel.
 pub(crate) fn voids(
     (rows, cols): (usize, usize),
     holes: &[Hole],
