@@ -339,9 +339,27 @@ fn coco_json_that_is_not_coco() {
     );
     let e = load_err(&p, &opts);
     assert!(
-        e.to_string().contains("annotations[0].segmentation[0]"),
+        e.to_string().contains("annotations[0].segmentation[0]")
+            && e.to_string().contains("3 number(s)"),
         "{e}"
     );
+    // Polygons of one or two points enclose no area: alone they leave the mask empty (which
+    // the pipeline rejects), beside a proper polygon they are skipped.
+    let p = write(
+        &dir,
+        "line.json",
+        br#"{"images": [{"id": 1, "width": 4, "height": 4}], "annotations": [{"id": 1, "image_id": 1, "category_id": 1, "segmentation": [[1, 1, 3, 1]]}], "categories": []}"#,
+    );
+    let obs = observe::load(&p, &opts).unwrap();
+    assert!(obs[0].mask.iter().all(|&b| !b));
+    let p = write(
+        &dir,
+        "mixed.json",
+        br#"{"images": [{"id": 1, "width": 4, "height": 4}], "annotations": [{"id": 1, "image_id": 1, "category_id": 1, "segmentation": [[0, 0, 4, 0, 4, 2, 0, 2], [1, 3], []]}], "categories": []}"#,
+    );
+    let obs = observe::load(&p, &opts).unwrap();
+    assert_eq!(obs.len(), 1);
+    assert_eq!(obs[0].mask.iter().filter(|&&b| b).count(), 8);
 }
 
 fn tiny_coco(counts: &str) -> String {

@@ -45,7 +45,8 @@ pub struct CocoCategory {
 /// An annotation's `segmentation`.
 #[derive(Clone, Debug, PartialEq)]
 pub enum CocoSegmentation {
-    /// One or more polygons `[x0, y0, x1, y1, ...]` in pixel coordinates.
+    /// One or more polygons `[x0, y0, x1, y1, ...]` in pixel coordinates (polygons of fewer
+    /// than 3 points in the file enclose no area and are dropped when parsing).
     Polygons(Vec<Vec<f64>>),
     /// Uncompressed RLE: run lengths (column-major, starting with zeros) and `[height, width]`.
     Rle {
@@ -238,17 +239,21 @@ fn parse_segmentation(path: &Path, v: &Value, ctx: &str) -> Result<CocoSegmentat
                         path,
                         format!("{ctx}[{j}]"),
                         format!(
-                            "expected a polygon [x0, y0, x1, y1, ...] of at least 3 points, found {found}"
+                            "expected a polygon [x0, y0, x1, y1, ...] (an even count of numbers), found {found}"
                         ),
                     )
                 };
                 let arr = p.as_array().ok_or_else(|| bad(describe(p)))?;
                 let coords: Option<Vec<f64>> = arr.iter().map(Value::as_f64).collect();
                 let coords = coords.ok_or_else(|| bad("a non-number".into()))?;
-                if coords.len() % 2 != 0 || coords.len() < 6 {
+                if coords.len() % 2 != 0 {
                     return Err(bad(format!("{} number(s)", coords.len())));
                 }
-                out.push(coords);
+                // Fewer than 3 points enclose no area (real files have a few such polygons
+                // next to proper ones): they cover no pixel centre, so they are skipped.
+                if coords.len() >= 6 {
+                    out.push(coords);
+                }
             }
             Ok(CocoSegmentation::Polygons(out))
         }
