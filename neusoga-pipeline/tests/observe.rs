@@ -152,6 +152,33 @@ fn unit_cube_views_give_squares_and_a_hexagon() {
     }
 }
 
+/// Finite coordinates near either end of the `f64` range project like ordinary ones: the
+/// normalisation neither overflows (1e300² is infinite) nor underflows (1e-300² is 0).
+#[test]
+fn extreme_coordinates_project_like_ordinary_ones() {
+    let cube = unit_cube();
+    let opts = ObserveOptions {
+        resolution: 64,
+        ..Default::default()
+    };
+    let view = View::parse("1,1,1").unwrap().remove(0);
+    let reference = project_mesh(&cube, &view, &opts, "cube").unwrap().mask;
+    for s in [1e300, -1e300, 1e-300, 5e-324] {
+        let mut scaled = cube.clone();
+        for v in &mut scaled.vertices {
+            v.coords *= s;
+        }
+        let o = project_mesh(&scaled, &view, &opts, "scaled").unwrap();
+        let differ = o
+            .mask
+            .iter()
+            .zip(&reference)
+            .filter(|(a, b)| a != b)
+            .count();
+        assert!(differ <= 2 * 64, "scale {s}: {differ} pixels differ");
+    }
+}
+
 #[test]
 fn unit_sphere_fit_uses_the_same_scale_in_every_view() {
     let cube = unit_cube();

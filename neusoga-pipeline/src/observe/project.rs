@@ -33,10 +33,21 @@ impl Normalization {
             lo = lo.inf(&p.coords);
             hi = hi.sup(&p.coords);
         }
-        let center = Point3::from((lo + hi) * 0.5);
+        // Halves first and each distance rescaled by its largest component, so that neither
+        // the centre nor a squared coordinate overflows (or underflows) for finite inputs near
+        // the ends of the f64 range.
+        let center = Point3::from(lo * 0.5 + hi * 0.5);
         let scale = points
             .iter()
-            .map(|p| (p - center).norm())
+            .map(|p| {
+                let d = p - center;
+                let m = d.amax();
+                if m > 0.0 {
+                    m * (d / m).norm()
+                } else {
+                    0.0
+                }
+            })
             .fold(0.0f64, f64::max);
         (scale.is_finite() && scale > 0.0).then_some(Normalization { center, scale })
     }
