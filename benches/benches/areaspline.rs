@@ -126,6 +126,31 @@ fn points(c: &mut Criterion) {
             })
         });
     }
+    // Many small rings (a 64 × 64 lattice of squares, 16 384 edges): every row of the box
+    // crosses ~128 edges, which a query must not visit one by one.
+    let squares: Vec<Vec<Point2<f64>>> = (0..64 * 64)
+        .map(|i| {
+            let (x, y) = ((i % 64) as f64 * 8.0, (i / 64) as f64 * 8.0);
+            vec![
+                Point2::new(x, y),
+                Point2::new(x + 4.0, y),
+                Point2::new(x + 4.0, y + 4.0),
+                Point2::new(x, y + 4.0),
+            ]
+        })
+        .collect();
+    let spline = AreaSpline::new(squares, Kernel::new(3, 1.0).unwrap()).unwrap();
+    let pts: Vec<Point2<f64>> = pts
+        .iter()
+        .map(|p| Point2::new(256.0 + 256.0 * p.x, 256.0 + 256.0 * p.y))
+        .collect();
+    g.bench_function("value_gradient_d3_squares4096_x1000", |b| {
+        b.iter(|| {
+            pts.iter()
+                .map(|&p| spline.value(black_box(p)) + spline.gradient(black_box(p)).x)
+                .sum::<f64>()
+        })
+    });
     g.finish();
 }
 

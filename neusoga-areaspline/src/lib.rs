@@ -48,6 +48,20 @@
 //! corners are cut and reflex corners filled by about `0.33 h` (`d = 1`) to `0.46 h`
 //! (`d = 3`) at 90°; strips narrower than about `0.6 h … 0.8 h` vanish.
 //!
+//! ## Point evaluation
+//! [`Field::value`], [`Field::gradient`] and [`Field::hessian`] of an [`AreaSpline`] visit only
+//! the edges near the point, through an index built on the first point query (square bins of
+//! at least `R`, about two edges per bin). The gradient and the Hessian vanish for edges
+//! outside the kernel's support. The value also receives the far-left constants
+//! `φ(b₂) − φ(a₂)`, `φ(y) = C(p₂ − y)`, of every edge left of the window. Along a closed ring
+//! those telescope, so their sum over all edges at `x < X` (a lattice line just left of
+//! `p₁ − R`) reduces to the ring's crossings of `x = X`, `± φ(y_c)`. The crossings above the
+//! window (`φ = 1`) are counted once per lattice node when the index is built; the rest lie
+//! next to the point and are corrected edge by edge. The value is therefore exact at a cost
+//! set by the edges around the point, not by how many lie in its row. It equals the plain sum
+//! over all edges to `10⁻¹²` (tested on lattice-aligned rings, where vertices and vertical
+//! edges lie on the index's lines).
+//!
 //! ## Raster evaluation
 //! [`AreaSpline::sample`] evaluates each non-horizontal edge only on the samples of its
 //! R-grown band; for samples further right on the same row, the edge's contribution is a

@@ -332,70 +332,229 @@ fn edge_derivative_integrals(k: &Bspline1, e: &Edge, alpha: f64, beta: f64) -> [
     out
 }
 
-/// Edges binned by horizontal bands of their R-grown y-ranges.
+/// The index behind point evaluation ([`Field`] for [`AreaSpline`]): the edges binned in 2-D
+/// (square bins of side `s ≥ R`) and, on the lattice of bin corners, signed crossing counts.
+///
+/// A point query touches only the edges near `p` (the box `[X, p₁ + R] × [Y, p₂ + R]` with
+/// `X ≤ p₁ − R`, `Y ≤ p₂ − R` the lattice lines just left of and above the kernel window). The
+/// edges far to the left, which in the band formulation each add their far-left constant
+/// `φ(b₂) − φ(a₂)` with `φ(y) = C(p₂ − y)`, are summed through the rings' closedness instead:
+/// along every ring those constants telescope, so over all edges at `x < X` they reduce to a
+/// sum over the ring's crossings of the vertical line `x = X`, `± φ(y_c)`. Crossings at
+/// `y_c < Y` have `φ = 1` and are counted in advance per lattice node (`up`); the others lie in
+/// the query box and are corrected edge by edge. The identity is exact (the same crossing
+/// ordinate `y_c` and lattice values decide both sides), so the value equals the sum over all
+/// edges up to rounding.
 #[derive(Debug, Clone, Default)]
-struct EdgeIndex {
-    y0: f64,
-    inv_bh: f64,
-    bins: Vec<Vec<u32>>,
+struct PointIndex {
+    /// Lattice columns `X_i` (`nx + 1` of them; bin `i` spans `X_i .. X_{i+1}`).
+    xs: Vec<f64>,
+    /// Lattice rows `Y_j` (`ny + 1`).
+    ys: Vec<f64>,
+    /// `1 / s`.
+    inv_s: f64,
+    /// Bins, row-major `ny × nx`, as offsets into `ids` (`nx·ny + 1` entries).
+    start: Vec<u32>,
+    /// Edge indices per bin, ascending.
+    ids: Vec<u32>,
+    /// `up[i·(ny + 1) + j]`: `Σ ±w` over the edges crossing `x = X_i` at `y_c < Y_j` (`+` for
+    /// an edge `a → b` that goes from `x < X_i` to `x ≥ X_i`).
+    up: Vec<f64>,
+    /// The extent could not be binned (not finite): every query scans every edge.
+    all: bool,
 }
 
-impl EdgeIndex {
-    fn build(edges: &[Edge], r: f64) -> EdgeIndex {
+thread_local! {
+    /// The candidate list of the point queries on this thread (kept, so that a query does not
+    /// allocate).
+    static SCRATCH: std::cell::RefCell<Vec<u32>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// Runs `f` with this thread's candidate buffer (a fresh one if it is in use).
+#[inline]
+fn with_scratch<T>(f: impl FnOnce(&mut Vec<u32>) -> T) -> T {
+    SCRATCH.with(|cell| match cell.try_borrow_mut() {
+        Ok(mut ids) => f(&mut ids),
+        Err(_) => f(&mut Vec::new()),
+    })
+}
+
+/// The ordinate at which the canonical edge `e` meets the vertical line `x` (`e` must have
+/// `a₁ < x ≤ b₁` or `b₁ < x ≤ a₁`): one formula for the lattice counts and the queries.
+#[inline]
+fn crossing_y(e: &Edge, x: f64) -> f64 {
+    e.a[1] + (x - e.a[0]) * (e.e2 / e.e1)
+}
+
+impl PointIndex {
+    fn build(edges: &[Edge], r: f64) -> PointIndex {
         if edges.is_empty() {
-            return EdgeIndex::default();
+            return PointIndex::default();
         }
-        let ylo = edges.iter().map(|e| e.a[1]).fold(f64::INFINITY, f64::min) - r;
-        let yhi = edges
-            .iter()
-            .map(|e| e.b[1])
-            .fold(f64::NEG_INFINITY, f64::max)
-            + r;
-        let nb = (edges.len() / 2).clamp(1, 2048);
-        let bh = (yhi - ylo) / nb as f64;
-        let inv_bh = if bh > 0.0 && bh.is_finite() {
-            1.0 / bh
-        } else {
-            0.0
+        let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+        for e in edges {
+            x0 = x0.min(e.xmin);
+            x1 = x1.max(e.xmax);
+            y0 = y0.min(e.a[1]);
+            y1 = y1.max(e.b[1]);
+        }
+        // Bins of at least the kernel's radius, about two edges per bin, at most 4·10⁶ bins
+        // and 4000 a side.
+        let (w, h) = (x1 - x0, y1 - y0);
+        let fill = (w * h / (2.0 * edges.len() as f64 + 16.0)).sqrt();
+        let s = r
+            .max(fill)
+            .max((w * h / 4e6).sqrt())
+            .max(w / 4000.0)
+            .max(h / 4000.0);
+        let all = PointIndex {
+            all: true,
+            ..PointIndex::default()
         };
-        let mut bins = vec![Vec::new(); nb];
-        let bin_of = |y: f64| -> usize {
-            let b = ((y - ylo) * inv_bh).floor();
-            if b <= 0.0 {
-                0
-            } else if b >= (nb - 1) as f64 {
-                nb - 1
-            } else {
-                b as usize
-            }
-        };
-        for (i, e) in edges.iter().enumerate() {
-            for bin in &mut bins[bin_of(e.a[1] - r)..=bin_of(e.b[1] + r)] {
-                bin.push(i as u32);
+        if !(s > 0.0 && s.is_finite() && w.is_finite() && h.is_finite()) || edges.len() >= 1 << 31 {
+            return all;
+        }
+        // One bin of margin on every side: no edge point lies at or left of X₀ (or above Y₀),
+        // and X_nx, Y_ny lie beyond every edge.
+        let nx = (w / s).ceil() as usize + 2;
+        let ny = (h / s).ceil() as usize + 2;
+        let (ox, oy) = (x0 - s, y0 - s);
+        let xs: Vec<f64> = (0..=nx).map(|i| ox + i as f64 * s).collect();
+        let ys: Vec<f64> = (0..=ny).map(|j| oy + j as f64 * s).collect();
+        if !(xs[0] < x0 && xs[nx] > x1 && ys[0] < y0 && ys[ny] > y1) {
+            return all;
+        }
+        let inv_s = 1.0 / s;
+        let margin = s * 1e-6;
+        let col = |x: f64| (((x - ox) * inv_s).floor().max(0.0) as usize).min(nx - 1);
+        let row = |y: f64| (((y - oy) * inv_s).floor().max(0.0) as usize).min(ny - 1);
+        // Each edge in every bin that its bounding box touches (with a margin); an edge longer
+        // than a bin is cut into pieces of at most a bin, each registered so. An entry holds
+        // `k << 3` and three flags: bit 2 for an edge of several pieces (a query removes its
+        // repeats by sorting), bits 1 and 0 (edges of one piece) for "also in the bin to the
+        // left" and "also in the bin above", by which a query keeps only the first bin of the
+        // box in which it meets the edge.
+        let mut pairs: Vec<(u32, u32)> = Vec::with_capacity(edges.len() * 2);
+        for (k, e) in edges.iter().enumerate() {
+            let pieces = ((e.e1.abs().max(e.e2.abs()) * inv_s).ceil() as usize).max(1);
+            let tag = (k as u32) << 3;
+            let mut last = usize::MAX;
+            for q in 0..pieces {
+                let (t0, t1) = (q as f64 / pieces as f64, (q + 1) as f64 / pieces as f64);
+                let (xa, xb) = (e.a[0] + t0 * e.e1, e.a[0] + t1 * e.e1);
+                let (ya, yb) = (e.a[1] + t0 * e.e2, e.a[1] + t1 * e.e2);
+                let (c0, c1) = (col(xa.min(xb) - margin), col(xa.max(xb) + margin));
+                let (r0, r1) = (row(ya.min(yb) - margin), row(ya.max(yb) + margin));
+                for rr in r0..=r1 {
+                    for cc in c0..=c1 {
+                        let b = rr * nx + cc;
+                        let flags = if pieces > 1 {
+                            4
+                        } else {
+                            (u32::from(cc > c0) << 1) | u32::from(rr > r0)
+                        };
+                        if b != last {
+                            pairs.push((b as u32, tag | flags));
+                        }
+                        last = b;
+                    }
+                }
             }
         }
-        EdgeIndex {
-            y0: ylo,
-            inv_bh,
-            bins,
+        pairs.sort_unstable();
+        pairs.dedup_by_key(|&mut (b, t)| (b, t >> 3));
+        let mut start = vec![0u32; nx * ny + 1];
+        for &(b, _) in &pairs {
+            start[b as usize + 1] += 1;
+        }
+        for b in 0..nx * ny {
+            start[b + 1] += start[b];
+        }
+        let ids: Vec<u32> = pairs.iter().map(|&(_, k)| k).collect();
+        // Crossing counts: per lattice column, each crossing added at the first row below it,
+        // then summed down the column.
+        let mut up = vec![0.0f64; (nx + 1) * (ny + 1)];
+        for e in edges {
+            if e.e1 == 0.0 {
+                continue;
+            }
+            let (lo, hi) = (e.xmin, e.xmax);
+            // the columns X_i with lo < X_i ≤ hi, i.e. exactly one endpoint at x < X_i
+            let first = xs.partition_point(|&x| x <= lo);
+            let sign = if e.a[0] < e.b[0] { e.w } else { -e.w };
+            for (i, &x) in xs.iter().enumerate().skip(first) {
+                if x > hi {
+                    break;
+                }
+                let yc = crossing_y(e, x);
+                let j = ys.partition_point(|&y| y <= yc);
+                if j <= ny {
+                    up[i * (ny + 1) + j] += sign;
+                }
+            }
+        }
+        for i in 0..=nx {
+            let column = &mut up[i * (ny + 1)..(i + 1) * (ny + 1)];
+            for j in 1..=ny {
+                column[j] += column[j - 1];
+            }
+        }
+        PointIndex {
+            xs,
+            ys,
+            inv_s,
+            start,
+            ids,
+            up,
+            all: false,
         }
     }
 
-    /// Indices of the edges whose R-grown y-range may contain `y` (in edge order).
-    fn candidates(&self, y: f64) -> &[u32] {
-        let nb = self.bins.len();
-        if nb == 0 || y.is_nan() {
-            return &[];
+    /// The lattice index `i` with `X_i ≤ x < X_{i+1}`, clamped to `0 ..= n`.
+    #[inline]
+    fn lattice(lines: &[f64], inv_s: f64, v: f64) -> usize {
+        let n = lines.len() - 1;
+        // for t ≥ 0 the truncating (saturating) cast is ⌊t⌋, without a libm call
+        let t = (v - lines[0]) * inv_s;
+        let mut i = if t >= 0.0 { (t as usize).min(n) } else { 0 };
+        // the product may be off by one near a line: settle it on the stored values
+        while i > 0 && lines[i] > v {
+            i -= 1;
         }
-        // ⌊t⌋ without a libm call: negative t (not −0) is below the first bin
-        let b = (y - self.y0) * self.inv_bh;
-        if b < 0.0 {
-            &[]
-        } else if b >= nb as f64 {
-            // y beyond the top bin: the top bin still holds every edge reaching it
-            &self.bins[nb - 1]
-        } else {
-            &self.bins[b as usize]
+        while i < n && lines[i + 1] <= v {
+            i += 1;
+        }
+        i
+    }
+
+    /// The distinct edges registered in the bins that meet `[x0, x1] × [y0, y1]` (with a
+    /// margin), into `out`.
+    fn edges_in(&self, x0: f64, x1: f64, y0: f64, y1: f64, out: &mut Vec<u32>) {
+        out.clear();
+        let (nx, ny) = (self.xs.len() - 1, self.ys.len() - 1);
+        let margin = 1e-6 / self.inv_s;
+        let c0 = Self::lattice(&self.xs, self.inv_s, x0 - margin).min(nx - 1);
+        let c1 = Self::lattice(&self.xs, self.inv_s, x1 + margin).min(nx - 1);
+        let r0 = Self::lattice(&self.ys, self.inv_s, y0 - margin).min(ny - 1);
+        let r1 = Self::lattice(&self.ys, self.inv_s, y1 + margin).min(ny - 1);
+        let mut pieces = 0;
+        for rr in r0..=r1 {
+            for cc in c0..=c1 {
+                let b = rr * nx + cc;
+                // an edge of one piece also in the bin to the left (or above) inside the box
+                // was taken there
+                let seen = (u32::from(cc > c0) << 1) | u32::from(rr > r0);
+                for &t in &self.ids[self.start[b] as usize..self.start[b + 1] as usize] {
+                    if t & seen == 0 {
+                        pieces |= t & 4;
+                        out.push(t >> 3);
+                    }
+                }
+            }
+        }
+        if pieces != 0 {
+            out.sort_unstable();
+            out.dedup();
         }
     }
 }
@@ -455,7 +614,7 @@ pub struct AreaSpline {
     rings: Vec<Vec<Point2<f64>>>,
     edges: Vec<Edge>,
     /// Built on the first point evaluation (rasters and masks do not need it).
-    index: std::sync::OnceLock<EdgeIndex>,
+    index: std::sync::OnceLock<PointIndex>,
     area: f64,
     centroid: Option<Point2<f64>>,
 }
@@ -1318,16 +1477,50 @@ impl AreaSpline {
         stats
     }
 
-    /// Sum over the candidate edges at `p` of `f(edge, α, β)`.
+    /// The point-evaluation index, built on first use.
+    #[inline]
+    fn point_index(&self) -> &PointIndex {
+        self.index
+            .get_or_init(|| PointIndex::build(&self.edges, self.kernel.radius()))
+    }
+
+    /// Calls `f(edge, α, β)` for every edge that may meet the kernel's support
+    /// `[p₁ − R, p₁ + R] × [p₂ − R, p₂ + R]` (each edge once).
     #[inline]
     fn for_candidates(&self, p: Point2<f64>, mut f: impl FnMut(&Edge, f64, f64)) {
-        let index = self
-            .index
-            .get_or_init(|| EdgeIndex::build(&self.edges, self.kernel.radius()));
-        for &i in index.candidates(p.y) {
-            let e = &self.edges[i as usize];
-            f(e, p.x - e.a[0], p.y - e.a[1]);
+        let index = self.point_index();
+        if index.all {
+            for e in &self.edges {
+                f(e, p.x - e.a[0], p.y - e.a[1]);
+            }
+            return;
         }
+        if index.xs.is_empty() {
+            return;
+        }
+        let r = self.kernel.radius();
+        with_scratch(|ids| {
+            index.edges_in(p.x - r, p.x + r, p.y - r, p.y + r, ids);
+            for &i in ids.iter() {
+                let e = &self.edges[i as usize];
+                f(e, p.x - e.a[0], p.y - e.a[1]);
+            }
+        })
+    }
+
+    /// `G(p)` as the plain sum over every edge (no index): the reference of the indexed
+    /// evaluation, and its fallback for extents that cannot be binned.
+    fn value_by_all_edges(&self, p: Point2<f64>) -> f64 {
+        let k = &*self.kernel.b;
+        let mut sum = 0.0;
+        for e in &self.edges {
+            if e.e2 > 0.0 {
+                if let Some(ctx) = RowCtx::new(k, e, p.y - e.a[1]) {
+                    sum += e.w * ctx.value(k, e, p.x - e.a[0]);
+                }
+            }
+        }
+        sum
     }
 }
 
@@ -1475,19 +1668,58 @@ fn first_col(cols: usize, est: f64, pred: impl Fn(usize) -> bool) -> usize {
 }
 
 impl Field for AreaSpline {
-    /// `G(p)`, exact (closed form), touching only the edges whose R-grown y-range contains
-    /// `p.y`; those entirely at `x ≤ p.x − R` cost two CDF evaluations (far-left shortcut).
+    /// `G(p)`, exact (closed form). Only the edges near `p` are evaluated (those that may meet
+    /// `[X, p₁ + R] × [Y, p₂ + R]`, with `X`, `Y` the index's lattice lines just left of and
+    /// above the kernel window); the far-left constants of all the edges left of `X` come from
+    /// the rings' crossings of the line `x = X`, counted once when the index is built. The cost
+    /// therefore depends on the edges near `p`, not on how many lie in its row.
     fn value(&self, p: Point2<f64>) -> f64 {
+        let index = self.point_index();
+        if index.all {
+            return self.value_by_all_edges(p);
+        }
+        if index.xs.is_empty() {
+            return 0.0;
+        }
         let k = &*self.kernel.b;
-        let mut sum = 0.0;
-        self.for_candidates(p, |e, alpha, beta| {
-            if e.e2 > 0.0 {
-                if let Some(ctx) = RowCtx::new(k, e, beta) {
-                    sum += e.w * ctx.value(k, e, alpha);
+        let r = k.radius;
+        let i = PointIndex::lattice(&index.xs, index.inv_s, p.x - r);
+        let j = PointIndex::lattice(&index.ys, index.inv_s, p.y - r);
+        let (xl, yl) = (index.xs[i], index.ys[j]);
+        let phi = |y: f64| k.c(p.y - y);
+        with_scratch(|ids| {
+            index.edges_in(xl, p.x + r, yl, p.y + r, ids);
+            let mut sum = index.up[i * index.ys.len() + j];
+            for &id in ids.iter() {
+                let e = &self.edges[id as usize];
+                let mut t = 0.0;
+                if e.e2 > 0.0 {
+                    if let Some(ctx) = RowCtx::new(k, e, p.y - e.a[1]) {
+                        t = ctx.value(k, e, p.x - e.a[0]);
+                    }
                 }
+                // Minus what the crossing counts and the telescoped far-left constants already
+                // hold for this edge (its part at x < X and its crossing of x = X).
+                match (e.a[0] < xl, e.b[0] < xl) {
+                    (true, true) => t -= phi(e.b[1]) - phi(e.a[1]),
+                    (true, false) => {
+                        t += phi(e.a[1]);
+                        if crossing_y(e, xl) < yl {
+                            t -= 1.0;
+                        }
+                    }
+                    (false, true) => {
+                        t -= phi(e.b[1]);
+                        if crossing_y(e, xl) < yl {
+                            t += 1.0;
+                        }
+                    }
+                    (false, false) => {}
+                }
+                sum += e.w * t;
             }
-        });
-        sum
+            sum
+        })
     }
 
     /// `∇G = Σ (−e₂, e₁) ∫₀¹ B(α − t e₁) B(β − t e₂) dt`, exact.
@@ -1632,6 +1864,95 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The same spline evaluated without the point index (every edge, band formulation).
+    fn unindexed(g: &AreaSpline) -> AreaSpline {
+        let mut brute = g.clone();
+        brute.index = std::sync::OnceLock::from(PointIndex {
+            all: true,
+            ..PointIndex::default()
+        });
+        brute
+    }
+
+    /// Rings on an integer grid (vertices on the index's lattice lines, vertical and
+    /// horizontal edges along them, shared and reversed edges), from a seed.
+    fn lattice_rings(seed: u64, n: usize, span: i64) -> Vec<Vec<Point2<f64>>> {
+        let mut st = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let mut next = |m: i64| {
+            st = st
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((st >> 33) % m as u64) as i64
+        };
+        let mut rings = Vec::new();
+        for _ in 0..n {
+            let (x, y) = (next(span), next(span));
+            let (w, h) = (1 + next(span / 2), 1 + next(span / 2));
+            let p = |a: i64, b: i64| Point2::new(a as f64, b as f64);
+            let ring = match next(4) {
+                // rectangles, either orientation (holes and overlaps)
+                0 => vec![p(x, y), p(x + w, y), p(x + w, y + h), p(x, y + h)],
+                1 => vec![p(x, y), p(x, y + h), p(x + w, y + h), p(x + w, y)],
+                // triangles with long diagonal edges
+                2 => vec![p(x, y), p(x + 3 * w, y + h), p(x + w, y + 3 * h)],
+                // a random polygon (may self-intersect)
+                _ => (0..3 + next(6))
+                    .map(|_| p(next(span * 2), next(span * 2)))
+                    .collect(),
+            };
+            if shoelace(&ring).abs() > 0.0 {
+                rings.push(ring);
+            }
+        }
+        rings
+    }
+
+    /// The indexed point evaluation (value, gradient, Hessian) equals the plain sum over
+    /// every edge, for lattice-aligned rings, points on and beside lattice lines and kernel
+    /// windows, points outside the rings' extent, and every degree.
+    #[test]
+    fn indexed_point_evaluation_equals_the_sum_over_every_edge() {
+        let mut checked = 0;
+        for seed in 0..24u64 {
+            let rings = lattice_rings(seed, 1 + (seed as usize % 7) * 5, 40);
+            if rings.is_empty() {
+                continue;
+            }
+            for (d, h) in [(3, 1.0), (3, 0.5), (1, 1.0), (0, 2.0), (2, 0.75), (4, 3.0)] {
+                let Ok(g) = AreaSpline::new(rings.clone(), Kernel::new(d, h).unwrap()) else {
+                    continue;
+                };
+                let brute = unindexed(&g);
+                let r = g.kernel.radius();
+                let mut pts = Vec::new();
+                for i in -6..=90 {
+                    for j in [-7.0, -0.5, 0.0, 3.0, 17.25, 40.0, 41.0 + r, 79.5] {
+                        let x = i as f64 * 0.5;
+                        pts.push(Point2::new(x, j));
+                        pts.push(Point2::new(j, x));
+                        pts.push(Point2::new(x + r, j - r));
+                        pts.push(Point2::new(x + 1e-9, j.next_up()));
+                    }
+                }
+                for q in pts {
+                    let (a, b) = (g.value(q), brute.value(q));
+                    assert!(
+                        (a - b).abs() <= 1e-12,
+                        "seed {seed} d {d} h {h} at {q}: {a} vs {b}"
+                    );
+                    let (ga, gb) = (g.gradient(q), brute.gradient(q));
+                    assert!((ga - gb).norm() <= 1e-12, "gradient at {q}: {ga} vs {gb}");
+                    let (ha, hb) = (g.hessian(q), brute.hessian(q));
+                    assert!((ha - hb).norm() <= 1e-11, "hessian at {q}");
+                    checked += 1;
+                }
+            }
+        }
+        assert!(checked > 100_000, "{checked}");
     }
 
     /// The degree-specialised edge evaluation is the dynamic one, bit for bit.
