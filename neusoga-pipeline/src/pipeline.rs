@@ -924,10 +924,10 @@ impl Pipeline {
             Array2::zeros((0, 0))
         };
         timings.field = ms(t);
-        let reason = match (self.options.radius, from_error, from_features) {
+        let mut reason = match (self.options.radius, from_error, from_features) {
             (Some(r), _, _) => format!("given: R = {r}"),
             (None, Some(re), Some(rf)) => {
-                let mut s = if re <= rf {
+                if re <= rf {
                     format!(
                         "error budget: R = {re:.3} px keeps the corner rounding within {:.3} px ({}·E)",
                         CORNER_FACTOR * params.max_error,
@@ -935,26 +935,28 @@ impl Pipeline {
                     )
                 } else {
                     format!("feature size: R = {rf:.3} px, the smallest core radius (error budget allowed {re:.3})")
-                };
-                if tried.len() > 1 {
-                    let check = match boundary_reach(&self.options) {
-                        Some(reach) => format!(
-                            "the Betti and boundary check (boundaries within 2E + √2 = {reach:.2} px of each other)"
-                        ),
-                        None => "the Betti check".to_string(),
-                    };
-                    s.push_str(&format!(
-                        "; {check} tried {} radii (R·{}^k down to {}: next step, floor, bisection) and chose R = {:.3}",
-                        tried.len(),
-                        self.options.radius_step,
-                        self.options.min_radius,
-                        kernel.radius()
-                    ));
                 }
-                s
             }
             _ => String::new(),
         };
+        if tried.len() > 1 {
+            let check = match boundary_reach(&self.options) {
+                Some(reach) => format!(
+                    "the Betti and boundary check (boundaries within 2E + √2 = {reach:.2} px of each other)"
+                ),
+                None => "the Betti check".to_string(),
+            };
+            if !reason.is_empty() {
+                reason.push_str("; ");
+            }
+            reason.push_str(&format!(
+                "{check} tried {} radii (R·{}^k down to {}: next step, floor, bisection) and chose R = {:.3}",
+                tried.len(),
+                self.options.radius_step,
+                self.options.min_radius,
+                kernel.radius()
+            ));
+        }
         let reason = if traced_fallback {
             format!("{reason}; no radius kept the topology with the fitted control polygons, so every ring keeps its traced contour")
         } else {

@@ -337,3 +337,32 @@ fn a_thin_spike_is_kept_by_the_boundary_check() {
         "{lost:?}"
     );
 }
+
+/// A given radius that loses the topology is reduced by the Betti check like a derived one,
+/// and the report's reason says both.
+#[test]
+fn a_given_radius_too_large_is_reduced_and_the_reason_says_so() {
+    // a ring: a disc of radius 20 with a hole of radius 6
+    let mask = ndarray::Array2::from_shape_fn((64, 64), |(r, c)| {
+        let (y, x) = (r as f64 - 31.5, c as f64 - 31.5);
+        let d2 = x * x + y * y;
+        d2 < 400.0 && d2 > 36.0
+    });
+    let obs = Observation::from_mask(mask, "ring");
+    let a = Pipeline::new(PipelineOptions {
+        radius: Some(40.0),
+        ..Default::default()
+    })
+    .run(&obs)
+    .unwrap();
+    let k = &a.kernel;
+    assert!(k.radius < 40.0 && k.tried.len() > 1, "{k:?}");
+    assert!(
+        k.reason.starts_with("given: R = 40;")
+            && k.reason.contains("tried")
+            && k.reason.contains("chose R"),
+        "{}",
+        k.reason
+    );
+    assert_eq!(a.metrics.unwrap().betti_model, a.topology.betti);
+}
