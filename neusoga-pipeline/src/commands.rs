@@ -317,11 +317,12 @@ pub fn parse_size(s: &str) -> Result<(usize, usize), CliError> {
 /// `neusoga eval`.
 pub fn eval(a: &EvalArgs) -> Result<(), CliError> {
     let text = std::fs::read_to_string(&a.model).map_err(|e| {
-        CliError::BadInput(format!(
-            "cannot read {}: {}",
-            a.model.display(),
+        let why = if e.kind() == std::io::ErrorKind::InvalidData {
+            "not UTF-8 text; expected a model.json written by `neusoga run`".to_string()
+        } else {
             one_line(e)
-        ))
+        };
+        CliError::BadInput(format!("cannot read {}: {why}", a.model.display()))
     })?;
     let model = Model::from_json(&text)
         .map_err(|e| CliError::BadInput(format!("{}: {}", a.model.display(), one_line(e))))?;

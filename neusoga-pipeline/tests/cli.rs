@@ -220,6 +220,12 @@ fn bad_inputs_exit_2_with_one_line_and_write_nothing() {
     assert!(line.contains("m.json"), "{line}");
     let line = bad_input(&["eval", "/nonexistent/model.json", "--out", "f.npy"]);
     assert!(line.contains("model.json"), "{line}");
+    // a binary file (an image given as the model)
+    let line = bad_input(&["eval", &w("mask.png", &black_png()), "--out", "f.npy"]);
+    assert!(
+        line.contains("mask.png") && line.contains("not UTF-8") && line.contains("model.json"),
+        "{line}"
+    );
 }
 
 fn black_png() -> Vec<u8> {
