@@ -398,15 +398,11 @@ impl PointIndex {
             y0 = y0.min(e.a[1]);
             y1 = y1.max(e.b[1]);
         }
-        // Bins of at least the kernel's radius, about two edges per bin, at most 4·10⁶ bins
-        // and 4000 a side.
+        // Bins of the kernel's radius where the edges allow: at most 16 bins per edge (sparse
+        // rings in a large box get larger bins), 4·10⁶ bins in all and 4000 a side.
         let (w, h) = (x1 - x0, y1 - y0);
-        let fill = (w * h / (2.0 * edges.len() as f64 + 16.0)).sqrt();
-        let s = r
-            .max(fill)
-            .max((w * h / 4e6).sqrt())
-            .max(w / 4000.0)
-            .max(h / 4000.0);
+        let bins = (16.0 * edges.len() as f64 + 4096.0).min(4e6);
+        let s = r.max((w * h / bins).sqrt()).max(w / 4000.0).max(h / 4000.0);
         let all = PointIndex {
             all: true,
             ..PointIndex::default()
