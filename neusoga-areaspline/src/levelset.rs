@@ -69,7 +69,15 @@ pub fn level_set_with<F: Field + Sync + ?Sized>(
             Some(raster[[r as usize, c as usize]] - level)
         }
     };
-    let inside = |i: i64, j: i64| val(i, j).is_some_and(|v| v > 0.0);
+    // node signs, padded by one ring of outside nodes (`(rows + 2) × (cols + 2)`, row-major)
+    let mut ins = vec![false; ((rows + 2) * np) as usize];
+    for (r, row) in raster.outer_iter().enumerate() {
+        let base = (r + 1) * np as usize + 1;
+        for (o, &v) in ins[base..base + cols as usize].iter_mut().zip(row.iter()) {
+            *o = v - level > 0.0;
+        }
+    }
+    let inside = |i: i64, j: i64| ins[(i * np + j) as usize];
     let pos = |i: i64, j: i64| grid.point((i - 1).max(0) as usize, (j - 1).max(0) as usize);
     // crossing point on the edge between nodes n0 and n1; `true` if it may be projected
     let crossing = |n0: (i64, i64), n1: (i64, i64)| -> (Point2<f64>, bool) {
@@ -94,12 +102,18 @@ pub fn level_set_with<F: Field + Sync + ?Sized>(
     const EDGE_CORNERS: [(usize, usize); 4] = [(0, 1), (1, 2), (3, 2), (0, 3)];
     const MID: [(f64, f64); 4] = [(0.5, 0.0), (1.0, 0.5), (0.5, 1.0), (0.0, 0.5)];
     for i in 0..rows + 1 {
+        let (top, bottom) = (
+            &ins[(i * np) as usize..((i + 1) * np) as usize],
+            &ins[((i + 1) * np) as usize..((i + 2) * np) as usize],
+        );
         for j in 0..cols + 1 {
-            let s: [bool; 4] = std::array::from_fn(|k| inside(i + CORNER[k].0, j + CORNER[k].1));
-            let n_in = s.iter().filter(|&&b| b).count();
-            if n_in == 0 || n_in == 4 {
+            let ju = j as usize;
+            let c = top[ju];
+            // most cells have four equal corners: nothing crosses them
+            if top[ju + 1] == c && bottom[ju] == c && bottom[ju + 1] == c {
                 continue;
             }
+            let s: [bool; 4] = std::array::from_fn(|k| inside(i + CORNER[k].0, j + CORNER[k].1));
             let ids = [hid(i, j), vid(i, j + 1), hid(i + 1, j), vid(i, j)];
             let crossing_edges: Vec<usize> = (0..4)
                 .filter(|&e| s[EDGE_CORNERS[e].0] != s[EDGE_CORNERS[e].1])
