@@ -6,6 +6,32 @@ use nalgebra::Point2;
 use ndarray::Array2;
 use std::collections::HashMap;
 
+/// Hashes the vertex ids (distinct `i64` edge numbers) with one rotate, xor and multiply
+/// (as rustc's FxHash): the default SipHash guards against adversarial keys, which these are
+/// not, at several times the cost.
+#[derive(Default, Clone, Copy)]
+struct IdHasher(u64);
+
+impl std::hash::Hasher for IdHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+    fn write_u64(&mut self, v: u64) {
+        self.0 = (self.0.rotate_left(5) ^ v).wrapping_mul(0x51_7c_c1_b7_27_22_0a_95);
+    }
+    fn write_i64(&mut self, v: i64) {
+        self.write_u64(v as u64);
+    }
+}
+
+/// A map keyed by vertex id.
+type IdMap<V> = HashMap<i64, V, std::hash::BuildHasherDefault<IdHasher>>;
+
 /// Options of [`level_set_with`]. Defaults: 8 Newton steps, tolerance `1e-12` on
 /// `|value − level|`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -70,14 +96,24 @@ pub fn level_set_with<F: Field + Sync + ?Sized>(
         }
     };
     // node signs, padded by one ring of outside nodes (`(rows + 2) × (cols + 2)`, row-major)
-    let mut ins = vec![false; ((rows + 2) * np) as usize];
+    let mut ins = vec![0u8; ((rows + 2) * np) as usize];
     for (r, row) in raster.outer_iter().enumerate() {
         let base = (r + 1) * np as usize + 1;
-        for (o, &v) in ins[base..base + cols as usize].iter_mut().zip(row.iter()) {
-            *o = v - level > 0.0;
+        let dst = &mut ins[base..base + cols as usize];
+        match row.as_slice() {
+            Some(src) => {
+                for (o, &v) in dst.iter_mut().zip(src) {
+                    *o = u8::from(v - level > 0.0);
+                }
+            }
+            None => {
+                for (o, &v) in dst.iter_mut().zip(row.iter()) {
+                    *o = u8::from(v - level > 0.0);
+                }
+            }
         }
     }
-    let inside = |i: i64, j: i64| ins[(i * np + j) as usize];
+    let inside = |i: i64, j: i64| ins[(i * np + j) as usize] != 0;
     let pos = |i: i64, j: i64| grid.point((i - 1).max(0) as usize, (j - 1).max(0) as usize);
     // crossing point on the edge between nodes n0 and n1; `true` if it may be projected
     let crossing = |n0: (i64, i64), n1: (i64, i64)| -> (Point2<f64>, bool) {
@@ -94,8 +130,8 @@ pub fn level_set_with<F: Field + Sync + ?Sized>(
     };
     let hid = |i: i64, j: i64| 2 * (i * np + j);
     let vid = |i: i64, j: i64| 2 * (i * np + j) + 1;
-    let mut next: HashMap<i64, i64> = HashMap::new();
-    let mut points: HashMap<i64, (Point2<f64>, bool)> = HashMap::new();
+    let mut next: IdMap<i64> = IdMap::default();
+    let mut points: IdMap<(Point2<f64>, bool)> = IdMap::default();
     let mut starts: Vec<i64> = Vec::new();
     // corner offsets (di, dj) and cell-edge data
     const CORNER: [(i64, i64); 4] = [(0, 0), (0, 1), (1, 1), (1, 0)];
@@ -106,13 +142,27 @@ pub fn level_set_with<F: Field + Sync + ?Sized>(
             &ins[(i * np) as usize..((i + 1) * np) as usize],
             &ins[((i + 1) * np) as usize..((i + 2) * np) as usize],
         );
-        for j in 0..cols + 1 {
+        let mut j = 0;
+        while j < cols + 1 {
             let ju = j as usize;
             let c = top[ju];
-            // most cells have four equal corners: nothing crosses them
+            // most cells have four equal corners, and nothing crosses them: 16 such cells (17
+            // node columns) are skipped at once
+            if ju + 17 <= top.len() {
+                let differ = top[ju..ju + 17]
+                    .iter()
+                    .zip(&bottom[ju..ju + 17])
+                    .fold(0u8, |a, (&t, &b)| a | (t ^ c) | (b ^ c));
+                if differ == 0 {
+                    j += 16;
+                    continue;
+                }
+            }
+            j += 1;
             if top[ju + 1] == c && bottom[ju] == c && bottom[ju + 1] == c {
                 continue;
             }
+            let j = j - 1;
             let s: [bool; 4] = std::array::from_fn(|k| inside(i + CORNER[k].0, j + CORNER[k].1));
             let ids = [hid(i, j), vid(i, j + 1), hid(i + 1, j), vid(i, j)];
             let crossing_edges: Vec<usize> = (0..4)
@@ -185,14 +235,14 @@ pub fn level_set_with<F: Field + Sync + ?Sized>(
         |&(id, (p, proj)): &(i64, (Point2<f64>, bool))| (id, if proj { project(p) } else { p });
     let vertices: Vec<(i64, (Point2<f64>, bool))> = points.into_iter().collect();
     #[cfg(feature = "parallel")]
-    let placed: HashMap<i64, Point2<f64>> = {
+    let placed: IdMap<Point2<f64>> = {
         use rayon::prelude::*;
         vertices.par_iter().map(place).collect()
     };
     #[cfg(not(feature = "parallel"))]
-    let placed: HashMap<i64, Point2<f64>> = vertices.iter().map(place).collect();
+    let placed: IdMap<Point2<f64>> = vertices.iter().map(place).collect();
     let mut out = Vec::new();
-    let mut visited: HashMap<i64, ()> = HashMap::new();
+    let mut visited: IdMap<()> = IdMap::default();
     for &s in &starts {
         if visited.contains_key(&s) {
             continue;
