@@ -1105,19 +1105,22 @@ pub fn compose_raster(model: &Model, grid: &Grid) -> Result<Array2<f64>, Pipelin
     Ok(model.field()?.sample(grid)?)
 }
 
-/// The boundary `G = 1/2` of a model as closed rings: the field is sampled every
-/// `clamp(R/2, 0.25, 1)` px on a canvas grown by R + 2 px on each side (so curves close even for shapes touching the image
-/// border), contoured by marching squares and projected by Newton steps onto the exact curve
-/// ([`neusoga_areaspline::level_set`]).
+/// The boundary `G = 1/2` of a model as closed rings: the field is sampled every `1/k` px,
+/// `k = ⌈1 / clamp(R/2, 0.25, 1)⌉`, on a canvas grown by `⌈R + 2⌉` px on each side (so
+/// curves close even for shapes touching the image border), contoured by marching squares and
+/// projected by Newton steps onto the exact curve ([`neusoga_areaspline::level_set`]). The
+/// grid contains every pixel centre, so every component and hole of `{G ≥ 1/2}` sampled at
+/// the pixel centres (the model mask) gets its curve, however small.
 pub fn boundary_curve(
     model: &Model,
     rows: usize,
     cols: usize,
 ) -> Result<Vec<Vec<Point2<f64>>>, PipelineError> {
     // Kernels narrower than 2 px make features smaller than a pixel: trace them on a finer grid.
-    let step = (model.kernel.radius() / 2.0).clamp(0.25, 1.0);
-    let pad = model.kernel.radius() + 2.0;
-    let n = |len: usize| ((len as f64 + 2.0 * pad) / step).ceil() as usize;
+    let k = (1.0 / (model.kernel.radius() / 2.0).clamp(0.25, 1.0)).ceil();
+    let step = 1.0 / k;
+    let pad = (model.kernel.radius() + 2.0).ceil();
+    let n = |len: usize| ((len as f64 + 2.0 * pad) * k).ceil() as usize + 1;
     let grid = Grid::new(0.5 - pad, 0.5 - pad, step, step, n(cols), n(rows));
     let field = model.field()?;
     let raster = field.sample(&grid)?;

@@ -366,3 +366,42 @@ fn a_given_radius_too_large_is_reduced_and_the_reason_says_so() {
     );
     assert_eq!(a.metrics.unwrap().betti_model, a.topology.betti);
 }
+
+/// Every hole of the model mask gets its curve F = 0, however small: the tracing grid contains
+/// the pixel centres. One-pixel holes that the model keeps used to slip between the nodes of a
+/// grid of R/2 px, and the Hausdorff distance then measured the gap to the next curve.
+#[test]
+fn one_pixel_holes_kept_by_the_model_have_their_curves() {
+    let holes = [(20, 20), (20, 41), (31, 30), (43, 22), (44, 45)];
+    let mask = ndarray::Array2::from_shape_fn((64, 64), |(r, c)| {
+        (8..56).contains(&r) && (8..56).contains(&c) && !holes.contains(&(r, c))
+    });
+    let obs = Observation::from_mask(mask, "pinholes");
+    for radius in [0.6, 0.75, 0.9, 1.1] {
+        let a = Pipeline::new(PipelineOptions {
+            radius: Some(radius),
+            betti_check: false,
+            ..Default::default()
+        })
+        .run(&obs)
+        .unwrap();
+        let kept: Vec<_> = holes
+            .iter()
+            .filter(|&&(r, c)| !a.model_mask[[r, c]])
+            .collect();
+        for &&(r, c) in &kept {
+            let centre = nalgebra::Point2::new(c as f64 + 0.5, r as f64 + 0.5);
+            let around = a
+                .boundary
+                .iter()
+                .any(|ring| ring.len() >= 3 && ring.iter().all(|p| (p - centre).norm() < 1.0));
+            assert!(around, "R {radius}: no curve around the hole at {centre}");
+        }
+        let h = a.metrics.unwrap().distance.unwrap().hausdorff;
+        eprintln!(
+            "R {radius}: {} of 5 holes kept, Hausdorff {h:.3}",
+            kept.len()
+        );
+        assert!(h < 1.5, "R {radius}: Hausdorff {h}");
+    }
+}
