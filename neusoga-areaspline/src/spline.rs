@@ -355,7 +355,8 @@ struct PointIndex {
     inv_s: f64,
     /// Bins, row-major `ny × nx`, as offsets into `ids` (`nx·ny + 1` entries).
     start: Vec<u32>,
-    /// Edge indices per bin, ascending.
+    /// Entries per bin: the edge's index `<< 3` with three flags (see the registration in
+    /// `PointIndex::build`).
     ids: Vec<u32>,
     /// `up[i·(ny + 1) + j]`: `Σ ±w` over the edges crossing `x = X_i` at `y_c < Y_j` (`+` for
     /// an edge `a → b` that goes from `x < X_i` to `x ≥ X_i`).
@@ -407,7 +408,7 @@ impl PointIndex {
             all: true,
             ..PointIndex::default()
         };
-        if !(s > 0.0 && s.is_finite() && w.is_finite() && h.is_finite()) || edges.len() >= 1 << 31 {
+        if !(s > 0.0 && s.is_finite() && w.is_finite() && h.is_finite()) || edges.len() >= 1 << 29 {
             return all;
         }
         // One bin of margin on every side: no edge point lies at or left of X₀ (or above Y₀),
@@ -456,6 +457,9 @@ impl PointIndex {
                     }
                 }
             }
+        }
+        if pairs.len() >= u32::MAX as usize {
+            return all;
         }
         pairs.sort_unstable();
         pairs.dedup_by_key(|&mut (b, t)| (b, t >> 3));
