@@ -158,11 +158,13 @@ pub fn level_set_with<F: Field + Sync + ?Sized>(
                     continue;
                 }
             }
+            // a `while` with explicit steps: a `for` that skips 16 columns by `continue` is
+            // 1.4–2× slower here
             j += 1;
             if top[ju + 1] == c && bottom[ju] == c && bottom[ju + 1] == c {
                 continue;
             }
-            let j = j - 1;
+            let j = j - 1; // the cell's column
             let s: [bool; 4] = std::array::from_fn(|k| inside(i + CORNER[k].0, j + CORNER[k].1));
             let ids = [hid(i, j), vid(i, j + 1), hid(i + 1, j), vid(i, j)];
             let crossing_edges: Vec<usize> = (0..4)
