@@ -500,8 +500,10 @@ impl Field for ModelField {
         let Some(first) = it.next() else {
             return Vector2::zeros();
         };
-        let (mut v, mut g) = (first.value(p), first.gradient(p));
+        let mut g = first.gradient(p);
+        // the value is needed only to combine parts (not for a sum: one spline)
         if let Some(op) = &self.op {
+            let mut v = first.value(p);
             for q in it {
                 let (vb, gb) = (q.value(p), q.gradient(p));
                 g = op.gradient(v, vb, g, gb);
@@ -516,8 +518,10 @@ impl Field for ModelField {
         let Some(first) = it.next() else {
             return Matrix2::zeros();
         };
-        let (mut v, mut g, mut h) = (first.value(p), first.gradient(p), first.hessian(p));
+        let mut h = first.hessian(p);
+        // the value and the gradient are needed only to combine parts
         if let Some(op) = &self.op {
+            let (mut v, mut g) = (first.value(p), first.gradient(p));
             for q in it {
                 let (vb, gb, hb) = (q.value(p), q.gradient(p), q.hessian(p));
                 h = op.hessian(v, vb, g, gb, h, hb);
