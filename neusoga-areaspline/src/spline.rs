@@ -252,6 +252,35 @@ impl RowCtx {
 /// `(∫B(x)B(y), ∫B'(x)B(y), ∫B(x)B'(y))` over `t ∈ [0, 1]` for a canonical edge,
 /// `x = α − t e₁`, `y = β − t e₂`.
 fn edge_derivative_integrals(k: &Bspline1, e: &Edge, alpha: f64, beta: f64) -> [f64; 3] {
+    edge_integrals_in::<0, true>(k, e, alpha, beta)
+}
+
+/// `∫B(x)B(y)` over `t ∈ [0, 1]` (the gradient's integral), the first entry of
+/// [`edge_derivative_integrals`] with the same arithmetic, without the derivatives' and with
+/// the degree's loops unrolled.
+#[inline]
+fn edge_gradient_integral(k: &Bspline1, e: &Edge, alpha: f64, beta: f64) -> f64 {
+    let [bb, _, _] = match k.degree {
+        1 => edge_integrals_in::<1, false>(k, e, alpha, beta),
+        2 => edge_integrals_in::<2, false>(k, e, alpha, beta),
+        3 => edge_integrals_in::<3, false>(k, e, alpha, beta),
+        4 => edge_integrals_in::<4, false>(k, e, alpha, beta),
+        _ => edge_integrals_in::<0, false>(k, e, alpha, beta),
+    };
+    bb
+}
+
+/// [`edge_derivative_integrals`] with the degree `D` as a constant (`D == 0`: any degree, read
+/// from the kernel); without `DERIV` only the first integral is computed (the others are 0).
+/// Either way the first integral has the same value, bit for bit (the unrolled polynomials
+/// keep Horner's order, and `gl_f` holds the same Gauss–Legendre nodes as `gl_nodes`).
+#[inline(always)]
+fn edge_integrals_in<const D: usize, const DERIV: bool>(
+    k: &Bspline1,
+    e: &Edge,
+    alpha: f64,
+    beta: f64,
+) -> [f64; 3] {
     let r = k.radius;
     let window = |c: f64, v: f64| -> Option<(f64, f64)> {
         if v == 0.0 {
@@ -278,7 +307,7 @@ fn edge_derivative_integrals(k: &Bspline1, e: &Edge, alpha: f64, beta: f64) -> [
     if !(lo < hi) {
         return [0.0; 3];
     }
-    let d = k.degree;
+    let d = if D == 0 { k.degree } else { D };
     let mut bp = [0.0f64; 2 * MAX_DEGREE + 4];
     let mut n = 0;
     bp[n] = lo;
@@ -304,6 +333,13 @@ fn edge_derivative_integrals(k: &Bspline1, e: &Edge, alpha: f64, beta: f64) -> [
     n += 1;
     let pts = &mut bp[..n];
     pts.sort_by(f64::total_cmp);
+    let b = |j: usize, s: f64| {
+        if D == 0 {
+            k.b_in(j, s)
+        } else {
+            k.b_in_fixed::<D>(j, s)
+        }
+    };
     let mut out = [0.0; 3];
     for w in pts.windows(2) {
         let (u0, u1) = (w[0], w[1]);
@@ -315,15 +351,17 @@ fn edge_derivative_integrals(k: &Bspline1, e: &Edge, alpha: f64, beta: f64) -> [
         let jx = k.piece(alpha - mid * e.e1);
         let jy = k.piece(beta - mid * e.e2);
         let mut acc = [0.0; 3];
-        for (xi, wi) in k.gl_nodes.iter().zip(&k.gl_weights) {
+        for &(xi, wi) in &k.gl_f[..=d] {
             let t = mid + half * xi;
             let x = alpha - t * e.e1;
             let y = beta - t * e.e2;
-            let bx = k.b_in(jx, x);
-            let by = k.b_in(jy, y);
+            let bx = b(jx, x);
+            let by = b(jy, y);
             acc[0] += wi * bx * by;
-            acc[1] += wi * k.db_in(jx, x) * by;
-            acc[2] += wi * bx * k.db_in(jy, y);
+            if DERIV {
+                acc[1] += wi * k.db_in(jx, x) * by;
+                acc[2] += wi * bx * k.db_in(jy, y);
+            }
         }
         for i in 0..3 {
             out[i] += half * acc[i];
@@ -1731,7 +1769,7 @@ impl Field for AreaSpline {
             if alpha - e.xmax + e.a[0] >= r || alpha - e.xmin + e.a[0] <= -r {
                 return;
             }
-            let [bb, _, _] = edge_derivative_integrals(k, e, alpha, beta);
+            let bb = edge_gradient_integral(k, e, alpha, beta);
             g.x += e.w * (-e.e2) * bb;
             g.y += e.w * e.e1 * bb;
         });
@@ -1955,9 +1993,11 @@ mod tests {
         assert!(checked > 100_000, "{checked}");
     }
 
-    /// The degree-specialised edge evaluation is the dynamic one, bit for bit.
+    /// The degree-specialised edge evaluation (the value's windowed integral and the
+    /// gradient's) is the dynamic one, bit for bit.
     #[test]
     fn specialised_degrees_equal_the_generic_evaluation() {
+        let mut checked = 0;
         for d in 1..=4usize {
             for h in [0.3, 0.5, 1.0, 1.7] {
                 let k = Bspline1::new(d, h);
@@ -1982,10 +2022,15 @@ mod tests {
                             let fast = ctx.value(&k, &e, alpha);
                             let slow = ctx.value_in::<0>(&k, &e, alpha);
                             assert_eq!(fast.to_bits(), slow.to_bits(), "d={d} h={h}");
+                            let fast = edge_gradient_integral(&k, &e, alpha, beta);
+                            let [slow, _, _] = edge_derivative_integrals(&k, &e, alpha, beta);
+                            assert_eq!(fast.to_bits(), slow.to_bits(), "d={d} h={h}");
+                            checked += usize::from(fast != 0.0);
                         }
                     }
                 }
             }
         }
+        assert!(checked > 1000, "{checked}");
     }
 }
