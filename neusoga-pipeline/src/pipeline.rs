@@ -79,7 +79,8 @@ use std::time::Instant;
 use nalgebra::Point2;
 use ndarray::Array2;
 use neusoga_areaspline::{
-    AreaSpline, Composition, Grid, ImageSize, Kernel, Model, ModelField, ModelPart, LEVEL,
+    AreaSpline, Composition, Grid, ImageSize, Kernel, LevelSetOptions, Model, ModelField,
+    ModelPart, LEVEL,
 };
 use neusoga_edt::EdtOptions;
 use neusoga_percept::{IdentitySegmenter, Prompt, Scene, Segmentation, Segmenter};
@@ -1105,12 +1106,19 @@ pub fn compose_raster(model: &Model, grid: &Grid) -> Result<Array2<f64>, Pipelin
     Ok(model.field()?.sample(grid)?)
 }
 
+/// Where [`boundary_curve`] stops its Newton steps: `|G − 1/2| ≤ 10⁻⁶`. Across a straight
+/// part of the boundary `|∇G|` is the 1-D kernel's peak (`4/(3R)` for degree 3), so a vertex
+/// is then within about `10⁻⁶·R` px of the exact curve, far below the metrics' `SAMPLE_STEP`
+/// of 0.25 px; the library default (`10⁻¹²`) costs about one more field evaluation per vertex.
+pub const CURVE_TOLERANCE: f64 = 1e-6;
+
 /// The boundary `G = 1/2` of a model as closed rings: the field is sampled every `1/k` px,
 /// `k = ⌈1 / clamp(R/2, 0.25, 1)⌉`, on a canvas grown by `⌈R + 2⌉` px on each side (so
 /// curves close even for shapes touching the image border), contoured by marching squares and
-/// projected by Newton steps onto the exact curve ([`neusoga_areaspline::level_set`]). The
-/// grid contains every pixel centre, so every component and hole of `{G ≥ 1/2}` sampled at
-/// the pixel centres (the model mask) gets its curve, however small.
+/// projected by Newton steps onto the exact curve ([`neusoga_areaspline::level_set_with`]) until
+/// `|G − 1/2| ≤` [`CURVE_TOLERANCE`]. The grid contains every pixel centre, so every component
+/// and hole of `{G ≥ 1/2}` sampled at the pixel centres (the model mask) gets its curve,
+/// however small.
 pub fn boundary_curve(
     model: &Model,
     rows: usize,
@@ -1124,7 +1132,12 @@ pub fn boundary_curve(
     let grid = Grid::new(0.5 - pad, 0.5 - pad, step, step, n(cols), n(rows));
     let field = model.field()?;
     let raster = field.sample(&grid)?;
-    let mut curves = neusoga_areaspline::level_set(&field, &raster, &grid, model.level)?;
+    let options = LevelSetOptions {
+        tolerance: CURVE_TOLERANCE,
+        ..LevelSetOptions::default()
+    };
+    let mut curves =
+        neusoga_areaspline::level_set_with(&field, &raster, &grid, model.level, &options)?;
     curves.retain(|c| c.len() >= 3);
     Ok(curves)
 }
