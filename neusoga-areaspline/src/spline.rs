@@ -1011,7 +1011,7 @@ impl AreaSpline {
         let mut out = vec![false; rows * cols];
         const BAND: usize = 32;
         let band_len = BAND * cols;
-        let lists = self.band_edges(grid, BAND, full.max(boxes[0].1) * 2.0 + grid.dy);
+        let lists = self.band_edges(grid, BAND, full.max(boxes[0].1) * 2.0 + grid.dy, true);
         let work = |(bi, chunk): (usize, &mut [bool])| -> Option<usize> {
             let r0 = bi * BAND;
             self.mask_band(grid, r0, level, &boxes, half_plane, &lists[bi], chunk)
@@ -1040,10 +1040,11 @@ impl AreaSpline {
 
     /// For every band of `band` rows of `grid`, the edges whose y-range grown by `reach` meets
     /// the band's rows: `b.y + reach ≥ y(first row)` and `a.y − reach ≤ y(last row)`, in the
-    /// order of their left ends (`xmin`, then index), so that a row's crossings and intervals
-    /// come almost sorted. Each edge visits only the bands it meets (from an estimate of the
-    /// first, corrected by the same comparisons), not every band.
-    fn band_edges(&self, grid: &Grid, band: usize, reach: f64) -> Vec<Vec<u32>> {
+    /// order of their left ends (`xmin`, then index) if `by_x`, so that a row's crossings and
+    /// intervals come almost sorted, else in index order. Each edge visits only the bands it
+    /// meets (from an estimate of the first, corrected by the same comparisons), not every
+    /// band.
+    fn band_edges(&self, grid: &Grid, band: usize, reach: f64, by_x: bool) -> Vec<Vec<u32>> {
         let nb = grid.rows.div_ceil(band);
         let ys = |b: usize| {
             (
@@ -1079,7 +1080,7 @@ impl AreaSpline {
                 b += 1;
             }
         }
-        for l in &mut lists {
+        for l in lists.iter_mut().filter(|_| by_x) {
             l.sort_unstable_by(|&i, &j| {
                 let (ei, ej) = (&self.edges[i as usize], &self.edges[j as usize]);
                 ei.xmin.total_cmp(&ej.xmin).then(i.cmp(&j))
@@ -1449,10 +1450,12 @@ impl AreaSpline {
         let mut buf = vec![0.0f64; rows * cols];
         const BAND: usize = 16;
         let band_len = BAND * cols;
+        // each band's edges in index order (the order of the sums), found once per edge
+        let lists = self.band_edges(grid, BAND, self.kernel.radius(), false);
         let work = |(bi, chunk): (usize, &mut [f64])| -> RasterStats {
             let r0 = bi * BAND;
             let nr = chunk.len() / cols;
-            self.sample_band(grid, r0, nr, chunk)
+            self.sample_band(grid, r0, nr, &lists[bi], chunk)
         };
         #[cfg(feature = "parallel")]
         let stats: Vec<RasterStats> = {
@@ -1474,21 +1477,24 @@ impl AreaSpline {
         Ok((arr, total))
     }
 
-    /// Evaluates rows `r0 .. r0 + nr` into `out` (row-major, `nr × cols`).
-    fn sample_band(&self, grid: &Grid, r0: usize, nr: usize, out: &mut [f64]) -> RasterStats {
+    /// Evaluates rows `r0 .. r0 + nr` into `out` (row-major, `nr × cols`). `band_edges`: the
+    /// edges whose rows `(a.y − R, b.y + R)` meet these (a generous range, [`RowCtx`] decides),
+    /// in index order ([`AreaSpline::band_edges`]).
+    fn sample_band(
+        &self,
+        grid: &Grid,
+        r0: usize,
+        nr: usize,
+        band_edges: &[u32],
+        out: &mut [f64],
+    ) -> RasterStats {
         let k = &*self.kernel.b;
-        let r = k.radius;
         let cols = grid.cols;
         let mut carry = vec![0.0f64; nr * cols];
         let mut stats = RasterStats::default();
-        let yb0 = grid.y(r0);
-        let yb1 = grid.y(r0 + nr - 1);
-        for e in &self.edges {
+        for &ei in band_edges {
+            let e = &self.edges[ei as usize];
             if !(e.e2 > 0.0) {
-                continue;
-            }
-            // rows whose y lies in (a.y − R, b.y + R); a generous range, RowCtx decides.
-            if e.b[1] + r < yb0 || e.a[1] - r > yb1 {
                 continue;
             }
             edge_rows(k, e, grid, r0, nr, |row, ctx, c_lo, c_far| {
