@@ -319,7 +319,10 @@ struct SegmentIndex<'a> {
     cell: f64,
     nx: usize,
     ny: usize,
-    cells: Vec<Vec<u32>>,
+    /// Cell `i` holds `ids[start[i]..start[i + 1]]` (row-major cells).
+    start: Vec<usize>,
+    /// The segments of every cell, cell after cell.
+    ids: Vec<u32>,
 }
 
 impl<'a> SegmentIndex<'a> {
@@ -328,7 +331,7 @@ impl<'a> SegmentIndex<'a> {
         let nx = (((x1 - x0) / cell).ceil() as usize).clamp(1, 4096);
         let ny = (((y1 - y0) / cell).ceil() as usize).clamp(1, 4096);
         let cell = ((x1 - x0) / nx as f64).max((y1 - y0) / ny as f64).max(cell);
-        let mut cells = vec![Vec::new(); nx * ny];
+        let mut start = vec![0usize; nx * ny + 1];
         let mut idx = SegmentIndex {
             segs,
             x0,
@@ -336,18 +339,41 @@ impl<'a> SegmentIndex<'a> {
             cell,
             nx,
             ny,
-            cells: Vec::new(),
+            start: Vec::new(),
+            ids: Vec::new(),
         };
-        for (i, s) in segs.iter().enumerate() {
-            let (ca, ra) = idx.cell_of(Point2::new(s.0.x.min(s.1.x), s.0.y.min(s.1.y)));
-            let (cb, rb) = idx.cell_of(Point2::new(s.0.x.max(s.1.x), s.0.y.max(s.1.y)));
+        // two passes over the segments' cell boxes: the counts, then the entries in place
+        let boxes: Vec<(usize, usize, usize, usize)> = segs
+            .iter()
+            .map(|s| {
+                let (ca, ra) = idx.cell_of(Point2::new(s.0.x.min(s.1.x), s.0.y.min(s.1.y)));
+                let (cb, rb) = idx.cell_of(Point2::new(s.0.x.max(s.1.x), s.0.y.max(s.1.y)));
+                (ca, ra, cb, rb)
+            })
+            .collect();
+        for &(ca, ra, cb, rb) in &boxes {
             for r in ra..=rb {
                 for c in ca..=cb {
-                    cells[r * nx + c].push(i as u32);
+                    start[r * nx + c + 1] += 1;
                 }
             }
         }
-        idx.cells = cells;
+        for i in 0..nx * ny {
+            start[i + 1] += start[i];
+        }
+        let mut fill = start.clone();
+        let mut ids = vec![0u32; start[nx * ny]];
+        for (i, &(ca, ra, cb, rb)) in boxes.iter().enumerate() {
+            for r in ra..=rb {
+                for c in ca..=cb {
+                    let slot = &mut fill[r * nx + c];
+                    ids[*slot] = i as u32;
+                    *slot += 1;
+                }
+            }
+        }
+        idx.start = start;
+        idx.ids = ids;
         idx
     }
 
@@ -367,6 +393,25 @@ impl<'a> SegmentIndex<'a> {
         (c as usize, r as usize)
     }
 
+    /// The distance from `p` (in cell `(pc, pr)`) to the nearest wall of the block of cells
+    /// `pc ± k`, `pr ± k` that has cells beyond it (`+∞` when the block is the whole grid).
+    fn wall(&self, p: Point2<f64>, pc: usize, pr: usize, k: usize) -> f64 {
+        let mut d = f64::INFINITY;
+        if pc > k {
+            d = d.min(p.x - (self.x0 + (pc - k) as f64 * self.cell));
+        }
+        if pc + k + 1 < self.nx {
+            d = d.min(self.x0 + (pc + k + 1) as f64 * self.cell - p.x);
+        }
+        if pr > k {
+            d = d.min(p.y - (self.y0 + (pr - k) as f64 * self.cell));
+        }
+        if pr + k + 1 < self.ny {
+            d = d.min(self.y0 + (pr + k + 1) as f64 * self.cell - p.y);
+        }
+        d
+    }
+
     fn nearest(&self, p: Point2<f64>) -> f64 {
         let (pc, pr) = self.cell_of(p);
         let mut best = f64::INFINITY;
@@ -382,15 +427,21 @@ impl<'a> SegmentIndex<'a> {
                 let mut c = pc_i - k_i;
                 while c <= pc_i + k_i {
                     if c >= 0 && c < self.nx as isize {
-                        for &i in &self.cells[r as usize * self.nx + c as usize] {
+                        let cell = r as usize * self.nx + c as usize;
+                        let range = self.start[cell]..self.start[cell + 1];
+                        for &i in &self.ids[range] {
                             best = best.min(seg_dist(p, &self.segs[i as usize]));
                         }
                     }
                     c += step;
                 }
             }
-            // Every cell of ring k+1 is at least k cells away from p's cell.
-            if best <= k as f64 * self.cell {
+            // Every cell of ring k+1 is at least k cells away from p's cell; more precisely,
+            // every segment registered only outside the (2k + 1)² block around p's cell is
+            // farther from p than the block's nearest wall (no wall on a side where the block
+            // reaches the grid's border: every segment lies inside the grid). A margin of
+            // 1e-9 cells covers the rounding of the cell indices.
+            if best <= k as f64 * self.cell || best + 1e-9 * self.cell <= self.wall(p, pc, pr, k) {
                 break;
             }
         }
@@ -730,6 +781,66 @@ mod tests {
         assert_eq!(d.observation_to_curve, f.0);
         assert_eq!(d.curve_to_observation, b.0);
         assert_eq!(d.mean, 0.5 * (f.1 + b.1));
+    }
+
+    /// The indexed distances equal the exhaustive search bit for bit at every cell size the
+    /// index picks (sparse to dense segment sets), with segments on and across cell walls.
+    #[test]
+    fn indexed_distances_equal_brute_force_at_every_density() {
+        let mut st = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = move || {
+            st ^= st << 13;
+            st ^= st >> 7;
+            st ^= st << 17;
+            (st >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let brute = |from: &[Segment], to: &[Segment]| {
+            let (mut max, mut sum, mut wsum) = (0.0f64, 0.0, 0.0);
+            for (p, w) in samples(from, SAMPLE_STEP) {
+                let d = to
+                    .iter()
+                    .map(|s| seg_dist(p, s))
+                    .fold(f64::INFINITY, f64::min);
+                max = max.max(d);
+                sum += d * w;
+                wsum += w;
+            }
+            (max, sum / wsum)
+        };
+        for case in 0..12 {
+            let n = 40 + case * 6;
+            // a mask of a few random discs, and closed curves of 3 to 400 vertices around it
+            let discs: Vec<(f64, f64, f64)> = (0..1 + case % 4)
+                .map(|_| (n as f64 * next(), n as f64 * next(), 2.0 + 10.0 * next()))
+                .collect();
+            let m = Array2::from_shape_fn((n, n), |(r, c)| {
+                let (x, y) = (c as f64 + 0.5, r as f64 + 0.5);
+                discs.iter().any(|&(cx, cy, rad)| (x - cx).hypot(y - cy) < rad)
+            });
+            let rings: Vec<Vec<Point2<f64>>> = (0..1 + case % 3)
+                .map(|k| {
+                    let v = [3usize, 17, 400][(case + k) % 3];
+                    let (cx, cy) = (n as f64 * next(), n as f64 * next());
+                    let rad = 1.0 + 0.4 * n as f64 * next();
+                    (0..v)
+                        .map(|i| {
+                            let t = i as f64 / v as f64 * std::f64::consts::TAU;
+                            let jitter = 1.0 + 0.3 * (next() - 0.5);
+                            Point2::new(cx + rad * jitter * t.cos(), cy + rad * jitter * t.sin())
+                        })
+                        .collect()
+                })
+                .collect();
+            let (obs, cur) = (boundary_segments(m.view()), ring_segments(&rings));
+            if obs.is_empty() {
+                continue;
+            }
+            let (f, b) = (brute(&obs, &cur), brute(&cur, &obs));
+            let d = segment_distance(&obs, &cur);
+            assert_eq!(d.observation_to_curve, f.0, "case {case}");
+            assert_eq!(d.curve_to_observation, b.0, "case {case}");
+            assert_eq!(d.mean, 0.5 * (f.1 + b.1), "case {case}");
+        }
     }
 
     #[test]
