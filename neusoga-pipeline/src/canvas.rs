@@ -48,6 +48,21 @@ pub fn palette(i: usize) -> Rgb {
     P[i % P.len()]
 }
 
+/// `x.round() as u8` (half away from zero, saturating, NaN → 0) without the libm call that
+/// `round` is on the baseline x86-64 target (no rounding instruction): one call per channel
+/// of every pixel of `stages.png` otherwise.
+#[inline]
+fn round_u8(x: f64) -> u8 {
+    if x >= 255.0 {
+        255
+    } else if !(x > 0.0) {
+        0 // ≤ 0 (rounds to 0 or below, saturating) or NaN
+    } else {
+        let i = x as u8; // ⌊x⌋ for 0 < x < 255
+        i + u8::from(x - f64::from(i) >= 0.5) // the fraction is exact
+    }
+}
+
 fn lerp_map(anchors: &[Rgb], t: f64) -> Rgb {
     let t = if t.is_finite() {
         t.clamp(0.0, 1.0)
@@ -56,11 +71,11 @@ fn lerp_map(anchors: &[Rgb], t: f64) -> Rgb {
     };
     let n = anchors.len() - 1;
     let x = t * n as f64;
-    let i = (x.floor() as usize).min(n - 1);
+    let i = (x as usize).min(n - 1); // ⌊x⌋: x ≥ 0
     let f = x - i as f64;
     let a = anchors[i];
     let b = anchors[i + 1];
-    let mix = |u: u8, v: u8| (u as f64 + (v as f64 - u as f64) * f).round() as u8;
+    let mix = |u: u8, v: u8| round_u8(u as f64 + (v as f64 - u as f64) * f);
     [mix(a[0], b[0]), mix(a[1], b[1]), mix(a[2], b[2])]
 }
 
@@ -140,7 +155,7 @@ impl Canvas {
         let a = alpha.min(1.0);
         let p = &mut self.data[y * self.width + x];
         for k in 0..3 {
-            p[k] = (p[k] as f64 * (1.0 - a) + c[k] as f64 * a).round() as u8;
+            p[k] = round_u8(p[k] as f64 * (1.0 - a) + c[k] as f64 * a);
         }
     }
 
@@ -270,7 +285,10 @@ impl Canvas {
         map: impl Fn(T) -> Rgb,
     ) -> Self {
         let (rows, cols) = raster.dim();
-        Canvas::resampled(width, height, rows, cols, |r, c| map(raster[[r, c]]))
+        match raster.as_slice() {
+            Some(v) => Canvas::resampled(width, height, rows, cols, |r, c| map(v[r * cols + c])),
+            None => Canvas::resampled(width, height, rows, cols, |r, c| map(raster[[r, c]])),
+        }
     }
 
     /// A `width × height` canvas sampling a `rows × cols` source at the nearest pixel centre:
@@ -283,14 +301,17 @@ impl Canvas {
         pick: impl Fn(usize, usize) -> Rgb,
     ) -> Self {
         let mut cv = Canvas::new(width, height, colors::BLACK);
-        if rows == 0 || cols == 0 {
+        if rows == 0 || cols == 0 || width == 0 || height == 0 {
             return cv;
         }
-        for r in 0..height {
-            let sr = ((r as f64 + 0.5) * rows as f64 / height as f64) as usize;
-            for c in 0..width {
-                let sc = ((c as f64 + 0.5) * cols as f64 / width as f64) as usize;
-                cv.data[r * width + c] = pick(sr.min(rows - 1), sc.min(cols - 1));
+        // the source column of every canvas column, once
+        let scs: Vec<usize> = (0..width)
+            .map(|c| (((c as f64 + 0.5) * cols as f64 / width as f64) as usize).min(cols - 1))
+            .collect();
+        for (r, row) in cv.data.chunks_exact_mut(width).enumerate() {
+            let sr = (((r as f64 + 0.5) * rows as f64 / height as f64) as usize).min(rows - 1);
+            for (px, &sc) in row.iter_mut().zip(&scs) {
+                *px = pick(sr, sc);
             }
         }
         cv
@@ -306,11 +327,9 @@ impl Canvas {
 
     /// Convert to an `image` RGB buffer.
     pub fn to_image(&self) -> image::RgbImage {
-        let mut img = image::RgbImage::new(self.width as u32, self.height as u32);
-        for (i, p) in img.pixels_mut().enumerate() {
-            *p = image::Rgb(self.data[i]);
-        }
-        img
+        let raw: Vec<u8> = self.data.iter().flatten().copied().collect();
+        image::RgbImage::from_raw(self.width as u32, self.height as u32, raw)
+            .unwrap_or_else(|| image::RgbImage::new(self.width as u32, self.height as u32))
     }
 
     /// Encode as PNG bytes.
@@ -399,6 +418,37 @@ fn glyph(c: char) -> [u8; 7] {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn round_u8_is_round_then_saturating_cast() {
+        let mut xs = vec![
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            -0.0,
+            0.0,
+            -0.5,
+            -0.49999999999999994,
+            0.49999999999999994,
+            0.5,
+            254.49999999999997,
+            254.5,
+            254.50000000000003,
+            255.0,
+            255.49999999999997,
+            255.5,
+            1e300,
+            -1e300,
+            f64::MIN_POSITIVE,
+        ];
+        for k in -40..=600 {
+            let x = k as f64 * 0.5;
+            xs.extend([x, x.next_up(), x.next_down(), x + 0.123, x - 0.377]);
+        }
+        for x in xs {
+            assert_eq!(round_u8(x), x.round() as u8, "{x:e}");
+        }
+    }
 
     #[test]
     fn drawing_primitives_touch_expected_pixels() {
