@@ -815,7 +815,9 @@ mod tests {
                 .collect();
             let m = Array2::from_shape_fn((n, n), |(r, c)| {
                 let (x, y) = (c as f64 + 0.5, r as f64 + 0.5);
-                discs.iter().any(|&(cx, cy, rad)| (x - cx).hypot(y - cy) < rad)
+                discs
+                    .iter()
+                    .any(|&(cx, cy, rad)| (x - cx).hypot(y - cy) < rad)
             });
             let rings: Vec<Vec<Point2<f64>>> = (0..1 + case % 3)
                 .map(|k| {
