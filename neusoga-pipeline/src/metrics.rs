@@ -412,6 +412,18 @@ impl<'a> SegmentIndex<'a> {
         d
     }
 
+    /// Whether cell `(c, r)` may hold a part of a segment nearer to `p` than `best`: its
+    /// rectangle `[x0 + c·cell, x0 + (c + 1)·cell] × …` is within `best` of `p` (with the
+    /// margin of [`SegmentIndex::wall`]). A segment's parts nearer than `best` lie in cells
+    /// that pass this test, and it is registered in all of them.
+    fn may_beat(&self, p: Point2<f64>, c: isize, r: isize, best: f64) -> bool {
+        let gap = |v: f64, lo: f64| (lo - v).max(v - (lo + self.cell)).max(0.0);
+        let dx = gap(p.x, self.x0 + c as f64 * self.cell);
+        let dy = gap(p.y, self.y0 + r as f64 * self.cell);
+        let reach = best + 1e-9 * self.cell;
+        dx * dx + dy * dy <= reach * reach
+    }
+
     fn nearest(&self, p: Point2<f64>) -> f64 {
         let (pc, pr) = self.cell_of(p);
         let mut best = f64::INFINITY;
@@ -426,7 +438,7 @@ impl<'a> SegmentIndex<'a> {
                 let step = if on_edge_row { 1 } else { (2 * k_i).max(1) };
                 let mut c = pc_i - k_i;
                 while c <= pc_i + k_i {
-                    if c >= 0 && c < self.nx as isize {
+                    if c >= 0 && c < self.nx as isize && (k == 0 || self.may_beat(p, c, r, best)) {
                         let cell = r as usize * self.nx + c as usize;
                         let range = self.start[cell]..self.start[cell + 1];
                         for &i in &self.ids[range] {
