@@ -55,11 +55,11 @@ pub fn palette(i: usize) -> Rgb {
 fn round_u8(x: f64) -> u8 {
     if x >= 255.0 {
         255
-    } else if !(x > 0.0) {
-        0 // ≤ 0 (rounds to 0 or below, saturating) or NaN
-    } else {
+    } else if x > 0.0 {
         let i = x as u8; // ⌊x⌋ for 0 < x < 255
         i + u8::from(x - f64::from(i) >= 0.5) // the fraction is exact
+    } else {
+        0 // ≤ 0 (rounds to 0 or below, saturating) or NaN
     }
 }
 
