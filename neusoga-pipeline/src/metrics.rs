@@ -756,6 +756,21 @@ mod tests {
         assert!((d.hausdorff - 0.5).abs() < 1e-12, "{d:?}");
     }
 
+    /// The directed (max, mean) distance by the exhaustive search over `to`.
+    fn brute_directed(from: &[Segment], to: &[Segment]) -> (f64, f64) {
+        let (mut max, mut sum, mut wsum) = (0.0f64, 0.0, 0.0);
+        for (p, w) in samples(from, SAMPLE_STEP) {
+            let d = to
+                .iter()
+                .map(|s| seg_dist(p, s))
+                .fold(f64::INFINITY, f64::min);
+            max = max.max(d);
+            sum += d * w;
+            wsum += w;
+        }
+        (max, sum / wsum)
+    }
+
     #[test]
     fn dense_segments_agree_with_brute_force() {
         // Noise: thousands of boundary segments on a small canvas, so the index uses cells of
@@ -775,20 +790,7 @@ mod tests {
         ]];
         let (obs, cur) = (boundary_segments(m.view()), ring_segments(&ring));
         assert!(obs.len() > 1000, "{}", obs.len());
-        let brute = |from: &[Segment], to: &[Segment]| {
-            let (mut max, mut sum, mut wsum) = (0.0f64, 0.0, 0.0);
-            for (p, w) in samples(from, SAMPLE_STEP) {
-                let d = to
-                    .iter()
-                    .map(|s| seg_dist(p, s))
-                    .fold(f64::INFINITY, f64::min);
-                max = max.max(d);
-                sum += d * w;
-                wsum += w;
-            }
-            (max, sum / wsum)
-        };
-        let (f, b) = (brute(&obs, &cur), brute(&cur, &obs));
+        let (f, b) = (brute_directed(&obs, &cur), brute_directed(&cur, &obs));
         let d = segment_distance(&obs, &cur);
         assert_eq!(d.observation_to_curve, f.0);
         assert_eq!(d.curve_to_observation, b.0);
@@ -805,19 +807,6 @@ mod tests {
             st ^= st >> 7;
             st ^= st << 17;
             (st >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let brute = |from: &[Segment], to: &[Segment]| {
-            let (mut max, mut sum, mut wsum) = (0.0f64, 0.0, 0.0);
-            for (p, w) in samples(from, SAMPLE_STEP) {
-                let d = to
-                    .iter()
-                    .map(|s| seg_dist(p, s))
-                    .fold(f64::INFINITY, f64::min);
-                max = max.max(d);
-                sum += d * w;
-                wsum += w;
-            }
-            (max, sum / wsum)
         };
         for case in 0..12 {
             let n = 40 + case * 6;
@@ -849,7 +838,7 @@ mod tests {
             if obs.is_empty() {
                 continue;
             }
-            let (f, b) = (brute(&obs, &cur), brute(&cur, &obs));
+            let (f, b) = (brute_directed(&obs, &cur), brute_directed(&cur, &obs));
             let d = segment_distance(&obs, &cur);
             assert_eq!(d.observation_to_curve, f.0, "case {case}");
             assert_eq!(d.curve_to_observation, b.0, "case {case}");
