@@ -435,52 +435,71 @@ pub fn fill_small_holes(mask: &mut Array2<bool>, max_radius: f64) -> usize {
     let (h, w) = mask.dim();
     let background = mask.mapv(|v| !v);
     let depth = neusoga_edt::distance_transform(background.view());
-    let mut seen = Array2::from_elem((h, w), false);
-    let mut stack = Vec::new();
-    let mut comp = Vec::new();
-    let mut filled = 0;
-    for r0 in 0..h {
-        for c0 in 0..w {
-            if mask[(r0, c0)] || seen[(r0, c0)] {
-                continue;
-            }
-            seen[(r0, c0)] = true;
-            stack.push((r0, c0));
-            comp.clear();
-            let mut border = false;
-            let mut deepest = 0.0f32;
-            while let Some((r, c)) = stack.pop() {
-                comp.push((r, c));
-                deepest = deepest.max(depth[(r, c)]);
-                border |= r == 0 || c == 0 || r + 1 == h || c + 1 == w;
-                let mut visit = |rr: usize, cc: usize| {
-                    if !mask[(rr, cc)] && !seen[(rr, cc)] {
-                        seen[(rr, cc)] = true;
-                        stack.push((rr, cc));
-                    }
-                };
-                if r > 0 {
-                    visit(r - 1, c);
+    // The background as runs `(row, c0, c1)` (columns `c0..c1`), row after row; runs of
+    // adjacent rows that share a column are 4-connected, joined by union–find.
+    let mut runs: Vec<(usize, usize, usize)> = Vec::new();
+    let mut row_start = Vec::with_capacity(h + 1);
+    for (r, row) in background.rows().into_iter().enumerate() {
+        row_start.push(runs.len());
+        let mut c = 0;
+        while c < w {
+            if row[c] {
+                let c0 = c;
+                while c < w && row[c] {
+                    c += 1;
                 }
-                if r + 1 < h {
-                    visit(r + 1, c);
-                }
-                if c > 0 {
-                    visit(r, c - 1);
-                }
-                if c + 1 < w {
-                    visit(r, c + 1);
-                }
-            }
-            if !border && f64::from(deepest) <= max_radius {
-                for &(r, c) in &comp {
-                    mask[(r, c)] = true;
-                }
-                filled += 1;
+                runs.push((r, c0, c));
+            } else {
+                c += 1;
             }
         }
     }
-    filled
+    row_start.push(runs.len());
+    let mut parent: Vec<usize> = (0..runs.len()).collect();
+    fn find(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    for r in 1..h {
+        let (mut i, mut j) = (row_start[r - 1], row_start[r]);
+        while i < row_start[r] && j < row_start[r + 1] {
+            let ((_, a0, a1), (_, b0, b1)) = (runs[i], runs[j]);
+            if a0 < b1 && b0 < a1 {
+                let (ra, rb) = (find(&mut parent, i), find(&mut parent, j));
+                parent[ra.max(rb)] = ra.min(rb);
+            }
+            if a1 < b1 {
+                i += 1;
+            } else {
+                j += 1;
+            }
+        }
+    }
+    // per component: whether it touches the border, and its deepest pixel
+    let mut border = vec![false; runs.len()];
+    let mut deepest = vec![0.0f32; runs.len()];
+    for (k, &(r, c0, c1)) in runs.iter().enumerate() {
+        let root = find(&mut parent, k);
+        border[root] |= r == 0 || r + 1 == h || c0 == 0 || c1 == w;
+        let d = (c0..c1)
+            .map(|c| depth[(r, c)])
+            .fold(deepest[root], f32::max);
+        deepest[root] = d;
+    }
+    let fills = |root: usize| !border[root] && f64::from(deepest[root]) <= max_radius;
+    for (k, &(r, c0, c1)) in runs.iter().enumerate() {
+        if fills(find(&mut parent, k)) {
+            for c in c0..c1 {
+                mask[(r, c)] = true;
+            }
+        }
+    }
+    (0..runs.len())
+        .filter(|&k| parent[k] == k && fills(k))
+        .count()
 }
 
 /// Morphological closing with a Euclidean disc of radius `radius` pixels, on the exact EDT:
@@ -603,4 +622,85 @@ fn splat_radii(
         closing,
         hole,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The pixel-by-pixel flood fill that [`fill_small_holes`] replaced: the reference.
+    fn fill_small_holes_by_flood(mask: &mut Array2<bool>, max_radius: f64) -> usize {
+        if max_radius <= 0.0 {
+            return 0;
+        }
+        let (h, w) = mask.dim();
+        let depth = neusoga_edt::distance_transform(mask.mapv(|v| !v).view());
+        let mut seen = Array2::from_elem((h, w), false);
+        let mut filled = 0;
+        for r0 in 0..h {
+            for c0 in 0..w {
+                if mask[(r0, c0)] || seen[(r0, c0)] {
+                    continue;
+                }
+                seen[(r0, c0)] = true;
+                let (mut stack, mut comp) = (vec![(r0, c0)], Vec::new());
+                let (mut border, mut deepest) = (false, 0.0f32);
+                while let Some((r, c)) = stack.pop() {
+                    comp.push((r, c));
+                    deepest = deepest.max(depth[(r, c)]);
+                    border |= r == 0 || c == 0 || r + 1 == h || c + 1 == w;
+                    let near = [
+                        (r.wrapping_sub(1), c),
+                        (r + 1, c),
+                        (r, c.wrapping_sub(1)),
+                        (r, c + 1),
+                    ];
+                    for (rr, cc) in near {
+                        if rr < h && cc < w && !mask[(rr, cc)] && !seen[(rr, cc)] {
+                            seen[(rr, cc)] = true;
+                            stack.push((rr, cc));
+                        }
+                    }
+                }
+                if !border && f64::from(deepest) <= max_radius {
+                    for &(r, c) in &comp {
+                        mask[(r, c)] = true;
+                    }
+                    filled += 1;
+                }
+            }
+        }
+        filled
+    }
+
+    #[test]
+    fn run_labelled_hole_filling_equals_the_flood_fill() {
+        let mut st = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = move || {
+            st ^= st << 13;
+            st ^= st >> 7;
+            st ^= st << 17;
+            st >> 11
+        };
+        let mut filled_some = 0;
+        for case in 0..60 {
+            let (h, w) = [(1, 9), (9, 1), (2, 2), (17, 23), (40, 31), (64, 64)][case % 6];
+            let density = [10, 35, 50, 65, 80][case % 5];
+            let mask = Array2::from_shape_fn((h, w), |_| next() % 100 < density);
+            for radius in [0.0, 0.5, 1.0, 1.5, 3.0, 1e9] {
+                let (mut a, mut b) = (mask.clone(), mask.clone());
+                let (na, nb) = (
+                    fill_small_holes(&mut a, radius),
+                    fill_small_holes_by_flood(&mut b, radius),
+                );
+                assert_eq!(
+                    (na, &a),
+                    (nb, &b),
+                    "case {case} ({h}×{w}, {density} %), radius {radius}"
+                );
+                filled_some += usize::from(na > 0);
+            }
+        }
+        assert!(filled_some > 20, "{filled_some}");
+    }
 }
