@@ -13,8 +13,8 @@
 //!   ([`PipelineOptions::max_error`], default 1.0). Then τ = `TAU_FACTOR`·E,
 //!   ε_DP = `DP_FACTOR`·E, and the kernel radius R is the largest radius whose corner
 //!   rounding (≈ `corner_cut(d)`·h at a right angle, R = (d+1)h/2) stays within
-//!   `CORNER_FACTOR`·E, bounded by the smallest structural core radius (so thin parts survive)
-//!   and at least [`PipelineOptions::min_radius`]. σ_c and σ_w keep the paper's values scaled
+//!   `CORNER_FACTOR`·E, bounded by the smallest structural core radius and the smallest void
+//!   radius (so thin parts and thin holes survive) and at least [`PipelineOptions::min_radius`]. σ_c and σ_w keep the paper's values scaled
 //!   by the observation's size / 512 (at least 1), σ_f is that scaled value but at most
 //!   `SIGMA_FINE_FACTOR`·E (the fine curve must follow corners within the bound), and τ
 //!   decides where the fine curve is kept.
@@ -41,7 +41,13 @@
 //! not help). If even the floor loses features, stage G is rerun with every ring keeping its
 //! traced contour (exactly collinear points removed: the same polygon, whose pixel centres stay
 //! inside at R ≤ 1/2 px) and the search repeated; otherwise (or if that fails too) the floor is
-//! kept and the losses are reported. The report says which radii were tried, which was chosen
+//! kept and the losses are reported. When R₀ fails, the search first checks the control
+//! polygons themselves, sampled at the pixel centres ([`metrics::rings_mask`], the limit of
+//! `{G ≥ 1/2}` as R → 0): if they already fail the check, no smaller radius is tried with them
+//! and the traced contours are searched at once (the fitted floor is synthesised only if the
+//! traced search fails too, so the outcome is the one described above whenever the radii
+//! below R₀ fail as their polygons do). A synthesis whose `{G ≥ 1/2}` equals the observation
+//! passes without computing its Betti numbers and boundaries (they are the observation's). The report says which radii were tried, which was chosen
 //! and why.
 //!
 //! # Concurrency
@@ -593,37 +599,34 @@ impl Pipeline {
     }
 
     /// The Betti-check search over the candidate radii: the first (largest) radius whose
-    /// `{G ≥ 1/2}` has the Betti numbers `target`: R₀, then R₁, then the floor, then
-    /// bisection. Returns the model, its mask, the kernel, and whether the topology was kept.
-    /// `first`: the synthesis at `radii[0]`, when it was computed beforehand (beside the
-    /// segmentation).
+    /// `{G ≥ 1/2}` has the Betti numbers `target` (and passes the boundary check): R₀, then R₁,
+    /// then the floor, then bisection. Returns the model, its mask, the kernel, and whether the
+    /// topology was kept, and whether the search gave up after R₀: with `give_up`, when R₀
+    /// fails and the control polygons themselves fail the check at the pixel centres
+    /// ([`polygons_pass`]), no smaller radius is tried (the caller has a fallback). `hint`: the
+    /// index of the radius expected to be the answer when R₀ fails (from the smallest void);
+    /// it is tried second, then the radius above it, or the floor, then bisection, instead of
+    /// R₁, the floor, bisection: the same answer when the check passes exactly below some
+    /// radius, in fewer syntheses when the hint is right. `first`: the synthesis at
+    /// `radii[0]`, when it was computed beforehand (beside the segmentation).
     #[allow(clippy::too_many_arguments)]
     fn radius_search(
         &self,
         part_rings: &[Vec<Vec<Point2<f64>>>],
         radii: &[f64],
-        target: Betti,
+        check: &Check<'_>,
         composition: CompositionMode,
         grid: &Grid,
-        obs: &Observation,
-        conn: neusoga_topo::Connectivity,
         tried: &mut Vec<f64>,
         first: Option<Synthesis>,
-    ) -> Result<Synthesis, PipelineError> {
+        give_up: bool,
+        hint: Option<usize>,
+    ) -> Result<(Synthesis, bool), PipelineError> {
         let options = &self.options;
         let precomputed = first.inspect(|_| tried.push(radii[0]));
         let mut synthesise = |k: usize| -> Result<Synthesis, PipelineError> {
             tried.push(radii[k]);
-            synthesise(
-                options,
-                part_rings,
-                radii[k],
-                target,
-                composition,
-                grid,
-                obs,
-                conn,
-            )
+            synthesise(options, part_rings, radii[k], check, composition, grid)
         };
         let first = match precomputed {
             Some(f) => f,
@@ -631,31 +634,64 @@ impl Pipeline {
         };
         let last_k = radii.len() - 1;
         if first.4 || last_k == 0 {
-            return Ok(first);
+            return Ok((first, false));
+        }
+        if give_up && !polygons_pass(part_rings, check) {
+            return Ok((first, true));
+        }
+        // the largest passing radius between a failing index `lo` and a passing `hi`
+        fn bisect(
+            synthesise: &mut impl FnMut(usize) -> Result<Synthesis, PipelineError>,
+            mut lo: usize,
+            mut hi: usize,
+            mut best: Synthesis,
+        ) -> Result<(Synthesis, bool), PipelineError> {
+            while hi - lo > 1 {
+                let mid = (lo + hi) / 2;
+                let r = synthesise(mid)?;
+                if r.4 {
+                    hi = mid;
+                    best = r;
+                } else {
+                    lo = mid;
+                }
+            }
+            Ok((best, false))
+        }
+        if let Some(h) = hint.filter(|&h| h >= 2 && h <= last_k) {
+            // the hinted radius, then the one above it (the usual case: the hint is the answer)
+            // or the floor, then bisection
+            let at_hint = synthesise(h)?;
+            if at_hint.4 {
+                let above = synthesise(h - 1)?;
+                return if above.4 {
+                    bisect(&mut synthesise, 0, h - 1, above)
+                } else {
+                    Ok((at_hint, false))
+                };
+            }
+            if h == last_k {
+                return Ok((at_hint, false));
+            }
+            let at_floor = synthesise(last_k)?;
+            return if at_floor.4 {
+                bisect(&mut synthesise, h, last_k, at_floor)
+            } else {
+                Ok((at_floor, false))
+            };
         }
         // one step down first (the usual case: a slightly smaller kernel suffices), then the
         // floor, then bisection between the two
         let second = synthesise(1)?;
         if second.4 || last_k == 1 {
-            return Ok(second);
+            return Ok((second, false));
         }
         let at_floor = synthesise(last_k)?;
         if !at_floor.4 {
             // no radius keeps the topology: the floor loses the least (reported in `lost`)
-            return Ok(at_floor);
+            return Ok((at_floor, false));
         }
-        let (mut lo, mut hi, mut best) = (1usize, last_k, at_floor);
-        while hi - lo > 1 {
-            let mid = (lo + hi) / 2;
-            let r = synthesise(mid)?;
-            if r.4 {
-                hi = mid;
-                best = r;
-            } else {
-                lo = mid;
-            }
-        }
-        Ok(best)
+        bisect(&mut synthesise, 1, last_k, at_floor)
     }
 
     /// Stages E and T, timed into `timings`.
@@ -765,6 +801,13 @@ impl Pipeline {
             .map(|c| c.radius)
             .filter(|r| r.is_finite() && *r > 0.0)
             .fold(f64::INFINITY, f64::min);
+        // The smallest void radius bounds the first radius of the traced fallback's search (below)
+        let min_void = topology
+            .voids
+            .iter()
+            .map(|v| v.radius)
+            .filter(|r| r.is_finite() && *r > 0.0)
+            .fold(f64::INFINITY, f64::min);
         let d = self.options.degree;
         let (initial, from_error, from_features) = match self.options.radius {
             Some(r) => (r, None, None),
@@ -788,12 +831,16 @@ impl Pipeline {
         // that keeps the topology: R₀, then R₁, then the floor, then bisection over k between
         // them (at most 3 + ⌈log₂ K⌉ syntheses instead of K + 1; usually 1 or 2).
         let floor = self.options.min_radius;
-        let mut radii = vec![initial];
-        if self.options.betti_check {
-            while let Some(&last) = radii.last().filter(|&&r| r > floor * (1.0 + 1e-12)) {
-                radii.push((last * self.options.radius_step).max(floor));
+        let ladder = |first: f64| {
+            let mut radii = vec![first];
+            if self.options.betti_check {
+                while let Some(&last) = radii.last().filter(|&&r| r > floor * (1.0 + 1e-12)) {
+                    radii.push((last * self.options.radius_step).max(floor));
+                }
             }
-        }
+            radii
+        };
+        let radii = ladder(initial);
 
         // The early geometry as one part, and its stage G error (reported only if it is used).
         let mut early_error = None;
@@ -821,17 +868,15 @@ impl Pipeline {
                     let first = &mut first;
                     s.spawn(move |_| {
                         let t = Instant::now();
-                        let target = achievable_betti(betti_obs, g);
-                        let r = synthesise(
+                        let check = Check {
                             options,
-                            rings,
-                            radius,
-                            target,
-                            CompositionMode::Sum,
-                            grid,
                             obs,
+                            observed: betti_obs,
+                            target: achievable_betti(betti_obs, g),
                             conn,
-                        );
+                        };
+                        let r =
+                            synthesise(options, rings, radius, &check, CompositionMode::Sum, grid);
                         *first = Some((r, ms(t)));
                     });
                 }
@@ -870,49 +915,81 @@ impl Pipeline {
         let t = Instant::now();
         // The topology the control polygons can carry: the observation's, less the rings that
         // stage G dropped (reported in `lost`); reducing R cannot bring those back.
-        let target = achievable_betti(betti_obs, &geometry);
+        let check_for = |geometry: &PartsGeometry| Check {
+            options: &self.options,
+            obs,
+            observed: betti_obs,
+            target: achievable_betti(betti_obs, geometry),
+            conn,
+        };
+        // Error-bounded mode: if the fitted control polygons lose the topology (or a part
+        // thinner than the kernel) at every radius down to the floor (a pinched neck or slit
+        // the check cannot restore), stage G again with every ring kept as traced, whose pixel
+        // centres stay inside at R ≤ 1/2 px.
+        let can_fall_back = self.options.betti_check
+            && self.options.preset == Preset::ErrorBounded
+            && self.options.geometry.is_none();
         let mut tried = Vec::new();
-        let search = |part_rings: &[Vec<Vec<Point2<f64>>>],
-                      target: Betti,
-                      tried: &mut Vec<f64>,
-                      first: Option<Synthesis>| {
-            self.radius_search(
-                part_rings,
+        let check = check_for(&geometry);
+        // when R₀ fails, a one-pixel hole is the usual cause: the first radius not above the
+        // smallest void radius is tried next
+        let void_hint = radii.iter().position(|&r| r <= min_void * (1.0 + 1e-12));
+        let ((mut model, mut field_g, mut model_mask, mut kernel, ok), gave_up) = self
+            .radius_search(
+                &part_rings,
                 &radii,
-                target,
+                &check,
                 composition,
                 &grid,
-                obs,
-                conn,
-                tried,
+                &mut tried,
                 first,
-            )
-        };
-        let (mut model, mut field_g, mut model_mask, mut kernel, ok) =
-            search(&part_rings, target, &mut tried, first)?;
-        // Error-bounded mode: if the fitted control polygons lost the topology (or a part thinner
-        // than the kernel) at every radius down to the floor (a pinched neck or slit the check
-        // cannot restore), stage G again with every ring kept as traced, whose pixel centres
-        // stay inside at R ≤ 1/2 px.
+                can_fall_back,
+                void_hint,
+            )?;
         let mut traced_fallback = false;
         let mut extra_geometry = 0.0;
-        if !ok
-            && self.options.betti_check
-            && self.options.preset == Preset::ErrorBounded
-            && self.options.geometry.is_none()
-        {
+        if !ok && can_fall_back {
             let t_geom = Instant::now();
             let mut g = params.geometry;
             g.keep_traced_area = f64::MAX;
             let (g2, r2, _) = self.geometry(&segmentation, &g, rows, cols)?;
             extra_geometry = ms(t_geom);
-            let target2 = achievable_betti(betti_obs, &g2);
-            let (m2, f2, mask2, k2, ok2) = search(&r2, target2, &mut tried, None)?;
+            let check2 = check_for(&g2);
+            // Traced contours reproduce every pixel-scale hole, which fills once R exceeds about
+            // the hole's radius (a one-pixel hole: void radius 1, kept up to R ≈ 1.1): their
+            // search starts at most at the smallest void radius.
+            let traced_radii = match self.options.radius {
+                None if min_void < initial => ladder(min_void.max(floor)),
+                _ => radii.clone(),
+            };
+            let ((m2, f2, mask2, k2, ok2), _) = self.radius_search(
+                &r2,
+                &traced_radii,
+                &check2,
+                composition,
+                &grid,
+                &mut tried,
+                None,
+                false,
+                None,
+            )?;
             if ok2 {
                 (geometry, part_rings, model, field_g, model_mask, kernel) =
                     (g2, r2, m2, f2, mask2, k2);
                 params.geometry = g;
                 traced_fallback = true;
+            } else if gave_up {
+                // as if the fitted search had gone on: its floor loses the least
+                let floor_r = radii[radii.len() - 1];
+                tried.push(floor_r);
+                (model, field_g, model_mask, kernel, _) = synthesise(
+                    &self.options,
+                    &part_rings,
+                    floor_r,
+                    &check,
+                    composition,
+                    &grid,
+                )?;
             }
         }
         // the fallback's stage G counts as geometry, its syntheses as symbol
@@ -958,7 +1035,9 @@ impl Pipeline {
                 kernel.radius()
             ));
         }
-        let reason = if traced_fallback {
+        let reason = if traced_fallback && gave_up {
+            format!("{reason}; the fitted control polygons fail the check even at the pixel centres (R → 0), so every ring keeps its traced contour")
+        } else if traced_fallback {
             format!("{reason}; no radius kept the topology with the fitted control polygons, so every ring keeps its traced contour")
         } else {
             reason
@@ -1180,16 +1259,65 @@ fn segment(
 /// `grid`, the kernel, and whether the mask has the Betti numbers `target` (always true with
 /// the check off).
 #[allow(clippy::too_many_arguments)]
+/// What a synthesis is checked against: the observation, its Betti numbers, the Betti numbers
+/// the control polygons can carry (`target`), the connectivity and the options (whether the
+/// Betti check and the boundary check are on).
+struct Check<'a> {
+    options: &'a PipelineOptions,
+    obs: &'a Observation,
+    observed: Betti,
+    target: Betti,
+    conn: neusoga_topo::Connectivity,
+}
+
+impl Check<'_> {
+    /// Whether `mask` (a candidate `{G ≥ 1/2}`) passes: its Betti numbers are `target` and,
+    /// with the boundary check on, its boundary and the observation's lie within the reach of
+    /// each other. A mask equal to the observation has the observation's Betti numbers and
+    /// boundary, so only `observed == target` is left to check.
+    fn passes(&self, mask: &Array2<bool>) -> bool {
+        let options = self.options;
+        if same_mask(mask, &self.obs.mask) {
+            return !options.betti_check || self.observed == self.target;
+        }
+        // the Betti numbers and the boundary check, concurrently
+        let (betti_ok, boundary_ok) = rayon::join(
+            || !options.betti_check || betti_numbers(mask.view(), self.conn) == self.target,
+            || {
+                boundary_reach(options).is_none_or(|reach| {
+                    metrics::far_boundary(self.obs.mask.view(), mask.view(), reach).is_none()
+                })
+            },
+        );
+        betti_ok && boundary_ok
+    }
+}
+
+/// Whether the control polygons themselves, sampled at the pixel centres (the union over the
+/// parts of [`metrics::rings_mask`], the limit of `{G ≥ 1/2}` as R → 0), pass `check`.
+fn polygons_pass(part_rings: &[Vec<Vec<Point2<f64>>>], check: &Check<'_>) -> bool {
+    let (rows, cols) = check.obs.mask.dim();
+    let mut parts = part_rings
+        .iter()
+        .map(|r| metrics::rings_mask(r, rows, cols));
+    let Some(mut mask) = parts.next() else {
+        return check.passes(&Array2::from_elem((rows, cols), false));
+    };
+    for m in parts {
+        mask.zip_mut_with(&m, |a, &b| *a |= b);
+    }
+    check.passes(&mask)
+}
+
 fn synthesise(
     options: &PipelineOptions,
     part_rings: &[Vec<Vec<Point2<f64>>>],
     radius: f64,
-    target: Betti,
+    check: &Check<'_>,
     composition: CompositionMode,
     grid: &Grid,
-    obs: &Observation,
-    conn: neusoga_topo::Connectivity,
 ) -> Result<Synthesis, PipelineError> {
+    let obs = check.obs;
     let (rows, cols) = obs.mask.dim();
     let kernel = Kernel::from_radius(options.degree, radius)?;
     let model = build_model(
@@ -1203,16 +1331,7 @@ fn synthesise(
     // {G ≥ 1/2} directly: G is evaluated only near the control polygons
     let field = model.field()?;
     let model_mask = field.sample_mask(grid, LEVEL)?;
-    // the Betti numbers and the boundary check, concurrently
-    let (betti_ok, boundary_ok) = rayon::join(
-        || !options.betti_check || betti_numbers(model_mask.view(), conn) == target,
-        || {
-            boundary_reach(options).is_none_or(|reach| {
-                metrics::far_boundary(obs.mask.view(), model_mask.view(), reach).is_none()
-            })
-        },
-    );
-    let ok = betti_ok && boundary_ok;
+    let ok = check.passes(&model_mask);
     Ok((model, field, model_mask, kernel, ok))
 }
 
