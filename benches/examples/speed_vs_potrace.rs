@@ -16,14 +16,19 @@
 //! benchmark uses, whose potrace timings match the issue's own figures (filled blob, thin
 //! strokes), and the pipeline benchmark's wavy blob and grid of strokes.
 //!
-//! Run: `cargo run --release -p neusoga-benches --example speed_vs_potrace [-- ROUNDS [K]]`
-//! (defaults 10 rounds, K = 9). Needs the `potrace` binary on `PATH` (Debian: `apt-get install
+//! Real masks as well, when the data folder is there (`../shared/data`, or the third argument):
+//! every ModelNet40 file of `modelnet40/` projected in the view xy at 1024² (the CLI's
+//! `--resolution 1024`), one case each, summarised together after the table.
+//!
+//! Run: `cargo run --release -p neusoga-benches --example speed_vs_potrace [-- ROUNDS [K [DATA]]]`
+//! (defaults 10 rounds, K = 9, DATA = `../shared/data`; run from the workspace root or
+//! `benches/`). Needs the `potrace` binary on `PATH` (Debian: `apt-get install
 //! potrace`); without it the probe says so and exits. Not part of the tests: results go to
 //! `docs/performance.md`.
 
 use ndarray::Array2;
 use neusoga_benches::masks;
-use neusoga_pipeline::observe::Observation;
+use neusoga_pipeline::observe::{self, Observation, ObserveOptions, View};
 use neusoga_pipeline::{Pipeline, PipelineOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -95,7 +100,8 @@ fn pipeline_ms(p: &mut Pipeline, obs: &Observation, k: usize) -> Result<f64, Str
 }
 
 struct Case {
-    name: &'static str,
+    name: String,
+    real: bool,
     obs: Observation,
     pbm: PathBuf,
     ratios: Vec<f64>,
@@ -111,6 +117,13 @@ fn main() {
         .unwrap_or(10)
         .max(1);
     let k: usize = args.next().and_then(|a| a.parse().ok()).unwrap_or(9).max(1);
+    let data = args.next().map(PathBuf::from).unwrap_or_else(|| {
+        ["../shared/data", "../../shared/data"]
+            .iter()
+            .map(PathBuf::from)
+            .find(|p| p.is_dir())
+            .unwrap_or_else(|| PathBuf::from("../shared/data"))
+    });
     if Command::new("potrace")
         .arg("--version")
         .stdout(Stdio::null())
@@ -127,12 +140,23 @@ fn main() {
         std::process::exit(1);
     }
     let svg = dir.join("out.svg");
-    let inputs = [
+    let mut inputs: Vec<(String, bool, Array2<bool>)> = [
         ("shared blob", masks::blob(1024, 1024, 1)),
         ("shared thin", masks::thin(1024, 1024, 1)),
         ("wavy blob", masks::wavy_blob(1024)),
         ("grid strokes", masks::grid_strokes(1024)),
-    ];
+    ]
+    .into_iter()
+    .map(|(n, m)| (n.to_string(), false, m))
+    .collect();
+    let real = modelnet_1024(&data);
+    if real.is_empty() {
+        println!(
+            "no ModelNet40 files under {}: the real masks are skipped",
+            data.display()
+        );
+    }
+    inputs.extend(real.into_iter().map(|o| (o.source.clone(), true, o.mask)));
     let mut p = Pipeline::new(PipelineOptions {
         metrics: false,
         field: false,
@@ -140,12 +164,13 @@ fn main() {
     });
     let mut cases = Vec::new();
     let result = (|| -> Result<(), String> {
-        for (name, mask) in inputs {
-            let pbm = dir.join(format!("{}.pbm", name.replace(' ', "_")));
+        for (i, (name, real, mask)) in inputs.into_iter().enumerate() {
+            let pbm = dir.join(format!("case{i}.pbm"));
             write_pbm(&mask, &pbm).map_err(|e| format!("cannot write {}: {e}", pbm.display()))?;
             cases.push(Case {
+                obs: Observation::from_mask(mask, name.clone()),
                 name,
-                obs: Observation::from_mask(mask, name),
+                real,
                 pbm,
                 ratios: Vec::new(),
                 ours: Vec::new(),
@@ -160,6 +185,7 @@ fn main() {
         println!("{rounds} rounds, {k} runs per timing; ms and ratio per round and mask:");
         for round in 1..=rounds {
             let mut line = format!("round {round:>2}:");
+            let mut real_line = String::new();
             for c in &mut cases {
                 let before = potrace_ms(&c.pbm, &svg, k)?;
                 let ours = pipeline_ms(&mut p, &c.obs, k)?;
@@ -168,13 +194,20 @@ fn main() {
                 c.ratios.push(ours / pot);
                 c.ours.push(ours);
                 c.potrace.push(pot);
-                line.push_str(&format!(
-                    "  {} {ours:.1}/{pot:.1} = {:.2}×",
-                    c.name,
-                    ours / pot
-                ));
+                if c.real {
+                    real_line.push_str(&format!(" {:.2}", ours / pot));
+                } else {
+                    line.push_str(&format!(
+                        "  {} {ours:.1}/{pot:.1} = {:.2}×",
+                        c.name,
+                        ours / pot
+                    ));
+                }
             }
             println!("{line}");
+            if !real_line.is_empty() {
+                println!("          real masks, ratios:{real_line}");
+            }
         }
         Ok(())
     })();
@@ -205,4 +238,52 @@ fn main() {
             c.ratios.len()
         );
     }
+    let real: Vec<&Case> = cases.iter().filter(|c| c.real).collect();
+    if !real.is_empty() {
+        let all: Vec<f64> = real.iter().flat_map(|c| c.ratios.iter().copied()).collect();
+        let medians: Vec<f64> = real.iter().map(|c| median(c.ratios.clone())).collect();
+        let worst = medians.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let met = all.iter().filter(|&&r| r <= 2.0).count();
+        println!();
+        println!(
+            "real masks ({} ModelNet40 views at 1024²): ratio median {:.2}×, largest per-mask median {worst:.2}×, {met} of {} rounds ≤ 2×",
+            real.len(),
+            median(all.clone()),
+            all.len()
+        );
+    }
+}
+
+/// Every ModelNet40 file under `data/modelnet40/*/` in the view xy at 1024² (sorted by path;
+/// files that fail to load are skipped with a message).
+fn modelnet_1024(data: &Path) -> Vec<Observation> {
+    let mut files: Vec<PathBuf> = std::fs::read_dir(data.join("modelnet40"))
+        .into_iter()
+        .flatten()
+        .flatten()
+        .flat_map(|class| {
+            std::fs::read_dir(class.path())
+                .into_iter()
+                .flatten()
+                .flatten()
+        })
+        .map(|f| f.path())
+        .collect();
+    files.sort();
+    let opts = ObserveOptions {
+        resolution: 1024,
+        views: vec![View::Xy],
+        ..ObserveOptions::default()
+    };
+    files
+        .iter()
+        .filter_map(|f| match observe::load(f, &opts) {
+            Ok(o) => Some(o),
+            Err(e) => {
+                println!("skipped {}: {e}", f.display());
+                None
+            }
+        })
+        .flatten()
+        .collect()
 }
