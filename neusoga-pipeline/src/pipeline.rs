@@ -952,7 +952,21 @@ impl Pipeline {
             let t_geom = Instant::now();
             let mut g = params.geometry;
             g.keep_traced_area = f64::MAX;
-            let (g2, r2, _) = self.geometry(&segmentation, &g, rows, cols)?;
+            let (g2, r2) = match &geometry {
+                // the same traced rings and fusions, only simplified differently
+                PartsGeometry::Separate(gs) => {
+                    let gs2 = gs
+                        .iter()
+                        .map(|x| neusoga_scalespace::refit(x, &params.geometry, &g))
+                        .collect::<Result<Vec<_>, _>>()?;
+                    let rings = gs2.iter().map(|x| x.rings.clone()).collect();
+                    (PartsGeometry::Separate(gs2), rings)
+                }
+                PartsGeometry::Partition(_) => {
+                    let (g2, r2, _) = self.geometry(&segmentation, &g, rows, cols)?;
+                    (g2, r2)
+                }
+            };
             extra_geometry = ms(t_geom);
             let check2 = check_for(&g2);
             // Traced contours reproduce every pixel-scale hole, which fills once R exceeds about

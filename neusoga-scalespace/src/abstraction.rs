@@ -312,38 +312,136 @@ pub fn abstract_mask(
     );
     let (kept, dropped) = drop_rings(&contours, opts);
     // resample and fuse every kept ring (independent: concurrently with `parallel`)
-    let build = |&ci: &usize| -> Result<(Curve, Fusion), GeomError> {
-        let c = &contours[ci];
-        let samples = resample_closed(&c.points, opts.resample_spacing)?;
-        let f = fuse(&samples, &opts.fusion)?;
-        let sign = if c.signed_area > 0.0 { 1 } else { -1 };
-        let exact = opts.keeps_traced(c.signed_area, c.length());
-        let curve = Curve {
-            candidates: vec![f.hybrid.clone(), f.fine.clone(), c.points.clone()],
-            reference: vec![1, 1, 2],
-            closed: true,
-            sign,
-            min_area: opts.min_control_area(c.signed_area),
-            level: if exact { 2 } else { 0 },
-            exact,
-            keep: Vec::new(),
-        };
-        Ok((curve, f))
+    let build = |&ci: &usize| -> Result<Fusion, GeomError> {
+        let samples = resample_closed(&contours[ci].points, opts.resample_spacing)?;
+        fuse(&samples, &opts.fusion)
     };
     #[cfg(feature = "parallel")]
-    let built: Vec<Result<(Curve, Fusion), GeomError>> = {
+    let built: Vec<Result<Fusion, GeomError>> = {
         use rayon::prelude::*;
         kept.par_iter().map(build).collect()
     };
     #[cfg(not(feature = "parallel"))]
-    let built: Vec<Result<(Curve, Fusion), GeomError>> = kept.iter().map(build).collect();
-    let mut fusions = Vec::with_capacity(kept.len());
-    let mut curves = Vec::with_capacity(kept.len());
-    for b in built {
-        let (curve, f) = b?;
-        curves.push(curve);
-        fusions.push(f);
+    let built: Vec<Result<Fusion, GeomError>> = kept.iter().map(build).collect();
+    let fusions = built
+        .into_iter()
+        .collect::<Result<Vec<Fusion>, GeomError>>()?;
+    Ok(simplify_rings(contours, kept, dropped, fusions, opts))
+}
+
+/// Stage G again on the traced rings and fusions of an earlier [`abstract_mask`] run, with
+/// options that differ only in how the rings become control polygons (`dp_tolerance`,
+/// `prevent_crossings`, `keep_traced_area`, `keep_traced_width`, `min_area_ratio`): the
+/// result equals `abstract_mask(mask, opts)` on the same mask, without tracing, resampling
+/// and fusing again. `earlier`: the options that gave `g`; the error
+/// [`GeomError::InvalidOption`] names the first of `connectivity`, `resample_spacing`,
+/// `fusion`, `min_ring_length`, `min_ring_area` that differs (those decide the traced rings,
+/// the dropped ones and the fusions).
+///
+/// ```
+/// use ndarray::Array2;
+/// use neusoga_scalespace::{abstract_mask, refit, GeometryOptions};
+/// let mask = Array2::from_shape_fn((64, 64), |(r, c)| {
+///     let (y, x) = (r as f64 - 31.5, c as f64 - 31.5);
+///     x * x + y * y < 25.0 * 25.0 && !(r == 31 && c == 31)
+/// });
+/// let fitted = GeometryOptions { min_ring_area: 0.25, min_ring_length: 2.0, ..Default::default() };
+/// let traced = GeometryOptions { keep_traced_area: f64::MAX, ..fitted };
+/// let g = abstract_mask(mask.view(), &fitted).unwrap();
+/// assert_eq!(refit(&g, &fitted, &traced).unwrap(), abstract_mask(mask.view(), &traced).unwrap());
+/// let coarser = GeometryOptions { resample_spacing: 2.0, ..traced };
+/// assert!(refit(&g, &fitted, &coarser).is_err());
+/// ```
+pub fn refit(
+    g: &MaskGeometry,
+    earlier: &GeometryOptions,
+    opts: &GeometryOptions,
+) -> Result<MaskGeometry, GeomError> {
+    opts.validate()?;
+    let differs = |name: &'static str, value: f64| GeomError::InvalidOption {
+        name,
+        value,
+        expected: "the value of the run being refitted",
+    };
+    if opts.connectivity != earlier.connectivity {
+        let eight = |c: Connectivity| if c == Connectivity::Eight { 8.0 } else { 4.0 };
+        return Err(differs("connectivity", eight(opts.connectivity)));
     }
+    for (name, a, b) in [
+        (
+            "resample_spacing",
+            opts.resample_spacing,
+            earlier.resample_spacing,
+        ),
+        (
+            "fusion.sigma_coarse",
+            opts.fusion.sigma_coarse,
+            earlier.fusion.sigma_coarse,
+        ),
+        (
+            "fusion.sigma_fine",
+            opts.fusion.sigma_fine,
+            earlier.fusion.sigma_fine,
+        ),
+        ("fusion.tau", opts.fusion.tau, earlier.fusion.tau),
+        (
+            "fusion.sigma_weight",
+            opts.fusion.sigma_weight,
+            earlier.fusion.sigma_weight,
+        ),
+        (
+            "min_ring_length",
+            opts.min_ring_length,
+            earlier.min_ring_length,
+        ),
+        ("min_ring_area", opts.min_ring_area, earlier.min_ring_area),
+    ] {
+        if a.to_bits() != b.to_bits() {
+            return Err(differs(name, a));
+        }
+    }
+    if opts.fusion != earlier.fusion {
+        return Err(differs("fusion", f64::NAN));
+    }
+    let kept: Vec<usize> = g.reports.iter().map(|r| r.contour).collect();
+    Ok(simplify_rings(
+        g.contours.clone(),
+        kept,
+        g.dropped.clone(),
+        g.fusions.clone(),
+        opts,
+    ))
+}
+
+/// The end of stage G: the kept traced rings `kept` (indices into `contours`) with their
+/// fusions become control polygons (simplified, made simple and pairwise disjoint), with
+/// their reports.
+fn simplify_rings(
+    contours: Vec<Contour>,
+    kept: Vec<usize>,
+    dropped: Vec<DroppedRing>,
+    fusions: Vec<Fusion>,
+    opts: &GeometryOptions,
+) -> MaskGeometry {
+    let mut curves: Vec<Curve> = kept
+        .iter()
+        .zip(&fusions)
+        .map(|(&ci, f)| {
+            let c = &contours[ci];
+            let sign = if c.signed_area > 0.0 { 1 } else { -1 };
+            let exact = opts.keeps_traced(c.signed_area, c.length());
+            Curve {
+                candidates: vec![f.hybrid.clone(), f.fine.clone(), c.points.clone()],
+                reference: vec![1, 1, 2],
+                closed: true,
+                sign,
+                min_area: opts.min_control_area(c.signed_area),
+                level: if exact { 2 } else { 0 },
+                exact,
+                keep: Vec::new(),
+            }
+        })
+        .collect();
     settle(&mut curves, opts.dp_tolerance, opts.prevent_crossings);
     // ring index of each kept contour, for parent links
     let mut ring_of = vec![None; contours.len()];
@@ -377,14 +475,14 @@ pub fn abstract_mask(
         fused.push(cu.base().to_vec());
         rings.push(ring);
     }
-    Ok(MaskGeometry {
+    MaskGeometry {
         rings,
         reports,
         dropped,
         contours,
         fused,
         fusions,
-    })
+    }
 }
 
 /// [`RingReport::max_deviation_contour`]: maps every traced point to its arc-length position on

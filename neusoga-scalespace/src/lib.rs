@@ -22,6 +22,7 @@
 //! | coarse/fine fusion | [`fuse`], [`FusionOptions`] | σ_c 6, σ_f 1.5, τ 2, σ_w 3 |
 //! | closed-ring Douglas–Peucker | [`simplify_closed`] | ε_DP 0.8 px |
 //! | all of it for a mask | [`abstract_mask`], [`GeometryOptions`] | the above |
+//! | the last step again with other simplification options | [`refit`] | — |
 //! | all of it for a partition | [`abstract_partition`] | the above |
 //!
 //! ## Tolerances
@@ -49,8 +50,8 @@ mod smooth;
 mod trace;
 
 pub use abstraction::{
-    abstract_mask, DropReason, DroppedRing, GeometryAbstractor, GeometryOptions, MaskGeometry,
-    RingReport,
+    abstract_mask, refit, DropReason, DroppedRing, GeometryAbstractor, GeometryOptions,
+    MaskGeometry, RingReport,
 };
 pub use error::GeomError;
 pub use partition::{
