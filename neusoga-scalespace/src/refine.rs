@@ -241,7 +241,9 @@ pub(crate) fn settle(curves: &mut [Curve], tolerance: f64, prevent_crossings: bo
     for c in curves.iter_mut() {
         c.simplify(tolerance);
     }
-    if !prevent_crossings {
+    // Traced contours (mid-edge rings, [`crate::trace`]) never touch or cross, also without
+    // their collinear points: when every curve is one, nothing can conflict.
+    if !prevent_crossings || curves.iter().all(|c| c.exact) {
         return;
     }
     let mut checked = vec![false; curves.len()];
@@ -337,7 +339,61 @@ fn check_bases(curves: &mut [Curve], set: &[usize], tolerance: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::collinear_free;
+    use crate::intersect::{conflicts, Poly};
+    use crate::{trace, Connectivity, TraceOptions};
     use nalgebra::Point2;
+
+    /// What `settle` relies on to skip the crossing checks of traced contours: on random masks
+    /// (noise at several densities: saddles, one-pixel holes, specks and slits everywhere), in
+    /// both connectivities, the traced rings, with and without their collinear points, have no
+    /// conflict (self-intersection, crossing or touching).
+    #[test]
+    fn traced_contours_never_conflict() {
+        let mut st = 0x2545_f491_4f6c_dd1du64;
+        let mut next = move |n: u64| {
+            st ^= st << 13;
+            st ^= st >> 7;
+            st ^= st << 17;
+            st % n
+        };
+        for case in 0..120u64 {
+            let (rows, cols) = (4 + next(40) as usize, 4 + next(40) as usize);
+            let density = 1 + case % 9;
+            let mask = ndarray::Array2::from_shape_fn((rows, cols), |_| next(10) < density);
+            for connectivity in [Connectivity::Eight, Connectivity::Four] {
+                let contours = trace(mask.view(), &TraceOptions { connectivity });
+                let reduced: Vec<Vec<Point2<f64>>> = contours
+                    .iter()
+                    .map(|c| {
+                        let keep = collinear_free(&c.points, true);
+                        c.points
+                            .iter()
+                            .zip(keep)
+                            .filter(|(_, k)| *k)
+                            .map(|(p, _)| *p)
+                            .collect()
+                    })
+                    .collect();
+                for rings in [
+                    contours
+                        .iter()
+                        .map(|c| c.points.clone())
+                        .collect::<Vec<_>>(),
+                    reduced,
+                ] {
+                    let views: Vec<Poly<'_>> = rings
+                        .iter()
+                        .map(|r| Poly {
+                            pts: r,
+                            closed: true,
+                        })
+                        .collect();
+                    let found = conflicts(&views);
+                    assert!(found.is_empty(), "case {case} {connectivity:?}: {found:?}");
+                }
+            }
+        }
+    }
 
     #[test]
     fn collinear_points_are_dropped_and_the_shape_kept() {
