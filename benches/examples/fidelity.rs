@@ -232,19 +232,7 @@ fn potrace(obs: &Observation, dir: &Path) -> Option<Score> {
 }
 
 fn modelnet(data: &Path) -> Vec<Observation> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(data.join("modelnet40"))
-        .into_iter()
-        .flatten()
-        .flatten()
-        .flat_map(|class| {
-            std::fs::read_dir(class.path())
-                .into_iter()
-                .flatten()
-                .flatten()
-        })
-        .map(|f| f.path())
-        .collect();
-    files.sort();
+    let files = neusoga_benches::data::modelnet_files(data);
     let opts = ObserveOptions {
         resolution: 512,
         views: vec![

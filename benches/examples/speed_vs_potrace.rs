@@ -257,19 +257,7 @@ fn main() {
 /// Every ModelNet40 file under `data/modelnet40/*/` in the view xy at 1024² (sorted by path;
 /// files that fail to load are skipped with a message).
 fn modelnet_1024(data: &Path) -> Vec<Observation> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(data.join("modelnet40"))
-        .into_iter()
-        .flatten()
-        .flatten()
-        .flat_map(|class| {
-            std::fs::read_dir(class.path())
-                .into_iter()
-                .flatten()
-                .flatten()
-        })
-        .map(|f| f.path())
-        .collect();
-    files.sort();
+    let files = neusoga_benches::data::modelnet_files(data);
     let opts = ObserveOptions {
         resolution: 1024,
         views: vec![View::Xy],

@@ -4,7 +4,8 @@
 //! [`masks`] holds deterministic synthetic mask generators so that every area benchmarks the same
 //! kinds of input: a filled blob, thin strokes and the complement of the strokes (and the
 //! pipeline benchmark's wavy blob and grid of strokes); [`curves`]
-//! holds the closed test curve of the contour benchmarks.
+//! holds the closed test curve of the contour benchmarks; [`data`] lists the shared real data
+//! the probes in `examples/` read.
 
 pub mod masks {
     //! Deterministic benchmark masks, `Array2<bool>` indexed `[row, col]`.
@@ -247,5 +248,29 @@ pub mod curves {
                 Point2::new(r * t.cos(), r * t.sin())
             })
             .collect()
+    }
+}
+
+pub mod data {
+    //! The shared real data (`../shared/data`) as the probes in `examples/` read it.
+
+    use std::path::{Path, PathBuf};
+
+    /// Every file under `data/modelnet40/*/`, sorted by path (empty when the folder is absent).
+    pub fn modelnet_files(data: &Path) -> Vec<PathBuf> {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(data.join("modelnet40"))
+            .into_iter()
+            .flatten()
+            .flatten()
+            .flat_map(|class| {
+                std::fs::read_dir(class.path())
+                    .into_iter()
+                    .flatten()
+                    .flatten()
+            })
+            .map(|f| f.path())
+            .collect();
+        files.sort();
+        files
     }
 }
