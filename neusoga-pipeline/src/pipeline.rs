@@ -13,8 +13,8 @@
 //!   ([`PipelineOptions::max_error`], default 1.0). Then τ = `TAU_FACTOR`·E,
 //!   ε_DP = `DP_FACTOR`·E, and the kernel radius R is the largest radius whose corner
 //!   rounding (≈ `corner_cut(d)`·h at a right angle, R = (d+1)h/2) stays within
-//!   `CORNER_FACTOR`·E, bounded by the smallest structural core radius and the smallest void
-//!   radius (so thin parts and thin holes survive) and at least [`PipelineOptions::min_radius`]. σ_c and σ_w keep the paper's values scaled
+//!   `CORNER_FACTOR`·E, bounded by the smallest structural core radius (so thin parts survive)
+//!   and at least [`PipelineOptions::min_radius`]. σ_c and σ_w keep the paper's values scaled
 //!   by the observation's size / 512 (at least 1), σ_f is that scaled value but at most
 //!   `SIGMA_FINE_FACTOR`·E (the fine curve must follow corners within the bound), and τ
 //!   decides where the fine curve is kept.
@@ -41,14 +41,22 @@
 //! not help). If even the floor loses features, stage G is rerun with every ring keeping its
 //! traced contour (exactly collinear points removed: the same polygon, whose pixel centres stay
 //! inside at R ≤ 1/2 px) and the search repeated; otherwise (or if that fails too) the floor is
-//! kept and the losses are reported. When R₀ fails, the search first checks the control
-//! polygons themselves, sampled at the pixel centres ([`metrics::rings_mask`], the limit of
-//! `{G ≥ 1/2}` as R → 0): if they already fail the check, no smaller radius is tried with them
-//! and the traced contours are searched at once (the fitted floor is synthesised only if the
-//! traced search fails too, so the outcome is the one described above whenever the radii
-//! below R₀ fail as their polygons do). A synthesis whose `{G ≥ 1/2}` equals the observation
-//! passes without computing its Betti numbers and boundaries (they are the observation's). The report says which radii were tried, which was chosen
+//! kept and the losses are reported. The report says which radii were tried, which was chosen
 //! and why.
+//!
+//! Three shortcuts keep the search short where R₀ fails, usually at one-pixel holes:
+//! * In the error-bounded mode, the control polygons themselves are then checked, sampled at
+//!   the pixel centres ([`metrics::rings_mask`], the limit of `{G ≥ 1/2}` as R → 0). If they
+//!   already fail, no smaller radius is tried with them and the traced contours are searched at
+//!   once. The fitted floor is synthesised only if the traced search fails too, so the outcome
+//!   is the one above whenever the smaller radii fail as the polygons do.
+//! * The radius of the ladder at or below the smallest void radius (a one-pixel hole has void
+//!   radius 1) is tried right after R₀, then the one above it (or the floor, then bisection),
+//!   instead of R₁, the floor, bisection: the same answer when the check passes exactly below
+//!   some radius. The traced contours' search starts at the smallest void radius itself (when
+//!   that is below R₀): they keep a one-pixel hole up to R ≈ 1.1 and fill it beyond.
+//! * A synthesis whose `{G ≥ 1/2}` equals the observation passes without computing its Betti
+//!   numbers and boundaries (they are the observation's).
 //!
 //! # Concurrency
 //!
@@ -947,6 +955,7 @@ impl Pipeline {
                 void_hint,
             )?;
         let mut traced_fallback = false;
+        let mut traced_start = None;
         let mut extra_geometry = 0.0;
         if !ok && can_fall_back {
             let t_geom = Instant::now();
@@ -973,7 +982,10 @@ impl Pipeline {
             // the hole's radius (a one-pixel hole: void radius 1, kept up to R ≈ 1.1): their
             // search starts at most at the smallest void radius.
             let traced_radii = match self.options.radius {
-                None if min_void < initial => ladder(min_void.max(floor)),
+                None if min_void < initial => {
+                    traced_start = Some(min_void.max(floor));
+                    ladder(min_void.max(floor))
+                }
                 _ => radii.clone(),
             };
             let ((m2, f2, mask2, k2, ok2), _) = self.radius_search(
@@ -1041,20 +1053,29 @@ impl Pipeline {
             if !reason.is_empty() {
                 reason.push_str("; ");
             }
+            let order = if void_hint.is_some_and(|h| h >= 2) {
+                format!("the first at or below the smallest void radius {min_void:.3} next, then the one above or bisection")
+            } else {
+                "next step, floor, bisection".to_string()
+            };
             reason.push_str(&format!(
-                "{check} tried {} radii (R·{}^k down to {}: next step, floor, bisection) and chose R = {:.3}",
+                "{check} tried {} radii (R·{}^k down to {}: {order}) and chose R = {:.3}",
                 tried.len(),
                 self.options.radius_step,
                 self.options.min_radius,
                 kernel.radius()
             ));
         }
-        let reason = if traced_fallback && gave_up {
-            format!("{reason}; the fitted control polygons fail the check even at the pixel centres (R → 0), so every ring keeps its traced contour")
-        } else if traced_fallback {
-            format!("{reason}; no radius kept the topology with the fitted control polygons, so every ring keeps its traced contour")
-        } else {
-            reason
+        let reason = match (traced_fallback, gave_up) {
+            (true, true) => format!("{reason}; the fitted control polygons fail the check even at the pixel centres (R → 0), so every ring keeps its traced contour"),
+            (true, false) => format!("{reason}; no radius kept the topology with the fitted control polygons, so every ring keeps its traced contour"),
+            _ => reason,
+        };
+        let reason = match traced_start {
+            Some(r) if traced_fallback => {
+                format!("{reason} (their search starts at the smallest void radius, R = {r:.3})")
+            }
+            _ => reason,
         };
         let kernel_choice = KernelChoice {
             degree: kernel.degree(),
@@ -1269,10 +1290,6 @@ fn segment(
     Ok((segmentation, ms(t)))
 }
 
-/// One synthesis of the Betti-check search: the model at `radius`, its field, `{G ≥ 1/2}` on
-/// `grid`, the kernel, and whether the mask has the Betti numbers `target` (always true with
-/// the check off).
-#[allow(clippy::too_many_arguments)]
 /// What a synthesis is checked against: the observation, its Betti numbers, the Betti numbers
 /// the control polygons can carry (`target`), the connectivity and the options (whether the
 /// Betti check and the boundary check are on).
@@ -1323,6 +1340,8 @@ fn polygons_pass(part_rings: &[Vec<Vec<Point2<f64>>>], check: &Check<'_>) -> boo
     check.passes(&mask)
 }
 
+/// One synthesis of the Betti-check search: the model at `radius`, its field, `{G ≥ 1/2}` on
+/// `grid`, the kernel, and whether the mask passes `check` ([`Check::passes`]).
 fn synthesise(
     options: &PipelineOptions,
     part_rings: &[Vec<Vec<Point2<f64>>>],
