@@ -630,8 +630,13 @@ impl Segments for DistRow<'_> {
     #[inline(always)]
     fn segment(&mut self, x0: usize, x1: usize, s: i64, f: f64) {
         let wc = self.wc;
-        if let Some(o) = self.out.get_mut(x0..x1) {
-            let (d0, d1) = (x0 as i64 - s, x1 as i64 - 1 - s);
+        // Whole groups of 8 (vector width), running past x1 into pixels that a later segment
+        // or run of this row overwrites (`row_pass` reports them left to right), except at
+        // the row's end.
+        let padded = (x1 + 7 - x0) / 8 * 8;
+        let x1p = (x0 + padded).min(self.out.len()).max(x1);
+        if let Some(o) = self.out.get_mut(x0..x1p) {
+            let (d0, d1) = (x0 as i64 - s, x1p as i64 - 1 - s);
             let dmax = d0.unsigned_abs().max(d1.unsigned_abs()) as f64;
             if self.unit && dmax * dmax + f < F32_EXACT {
                 // every d² + f below 2²⁴: exact in f32 (so is every d, j and d0 + j)
@@ -640,7 +645,7 @@ impl Segments for DistRow<'_> {
                     let d = (d0 + j) as f32;
                     *v = (d * d + f).sqrt();
                 }
-            } else {
+            } else if let Some(o) = o.get_mut(..x1 - x0) {
                 let d0 = d0 as f64;
                 for (j, v) in o.iter_mut().enumerate() {
                     let d = d0 + j as f64;
