@@ -803,19 +803,15 @@ impl Pipeline {
         // The kernel radii of the Betti check (from the topology's cores).
         let betti_obs = topology.betti;
         let conn = topology.connectivity;
-        let min_core = topology
-            .cores
-            .iter()
-            .map(|c| c.radius)
-            .filter(|r| r.is_finite() && *r > 0.0)
-            .fold(f64::INFINITY, f64::min);
+        // the smallest finite positive radius (+∞ without one)
+        let smallest = |radii: &mut dyn Iterator<Item = f64>| {
+            radii
+                .filter(|r| r.is_finite() && *r > 0.0)
+                .fold(f64::INFINITY, f64::min)
+        };
+        let min_core = smallest(&mut topology.cores.iter().map(|c| c.radius));
         // The smallest void radius bounds the first radius of the traced fallback's search (below)
-        let min_void = topology
-            .voids
-            .iter()
-            .map(|v| v.radius)
-            .filter(|r| r.is_finite() && *r > 0.0)
-            .fold(f64::INFINITY, f64::min);
+        let min_void = smallest(&mut topology.voids.iter().map(|v| v.radius));
         let d = self.options.degree;
         let (initial, from_error, from_features) = match self.options.radius {
             Some(r) => (r, None, None),
