@@ -20,6 +20,7 @@ pub mod observe;
 pub mod output;
 pub mod pipeline;
 pub mod render;
+mod traced;
 
 pub use pipeline::{
     Abstraction, CompositionMode, Overlap, Pipeline, PipelineError, PipelineOptions, Preset,

@@ -58,6 +58,15 @@
 //! * A synthesis whose `{G ≥ 1/2}` equals the observation passes without computing its Betti
 //!   numbers and boundaries (they are the observation's).
 //!
+//! When the rings are the traced contours of the observation (the identity segmentation's
+//! traced fallback: one part, every ring traced, none dropped), `{G ≥ 1/2}` is computed as a
+//! convolution of the mask, since their region is the union of its pixel squares with the
+//! turning corners cut by right triangles of legs 1/2 and the kernel is a tensor product: a
+//! few bit operations per pixel and about `2(2n + 1)` multiply-adds per pixel within
+//! `n + 1 = ⌊R + 1/2⌋ + 1` px of the boundary, the same mask as the closed form's (a pixel with
+//! `|G − 1/2| ≤ 10⁻⁹`, where the two roundings could disagree, sends the synthesis back to the
+//! closed form).
+//!
 //! # Concurrency
 //!
 //! Every stage uses rayon inside (row blocks of the EDT, cores beside voids, rings of stage G,
@@ -98,7 +107,9 @@ use neusoga_areaspline::{
 };
 use neusoga_edt::EdtOptions;
 use neusoga_percept::{IdentitySegmenter, Prompt, Scene, Segmentation, Segmenter};
-use neusoga_scalespace::{GeomError, GeometryOptions, MaskGeometry, PartitionGeometry};
+use neusoga_scalespace::{
+    CurveSource, GeomError, GeometryOptions, MaskGeometry, PartitionGeometry,
+};
 use neusoga_topo::{
     betti_numbers, Betti, DefaultExtractor, RunLabels, Topology, TopologyExtractor,
 };
@@ -629,12 +640,21 @@ impl Pipeline {
         first: Option<Synthesis>,
         give_up: bool,
         hint: Option<usize>,
+        traced: Option<TracedRegion<'_>>,
     ) -> Result<(Synthesis, bool), PipelineError> {
         let options = &self.options;
         let precomputed = first.inspect(|_| tried.push(radii[0]));
         let mut synthesise = |k: usize| -> Result<Synthesis, PipelineError> {
             tried.push(radii[k]);
-            synthesise(options, part_rings, radii[k], check, composition, grid)
+            synthesise(
+                options,
+                part_rings,
+                radii[k],
+                check,
+                composition,
+                grid,
+                traced,
+            )
         };
         let first = match precomputed {
             Some(f) => f,
@@ -879,8 +899,15 @@ impl Pipeline {
                             target: achievable_betti(betti_obs, g),
                             conn,
                         };
-                        let r =
-                            synthesise(options, rings, radius, &check, CompositionMode::Sum, grid);
+                        let r = synthesise(
+                            options,
+                            rings,
+                            radius,
+                            &check,
+                            CompositionMode::Sum,
+                            grid,
+                            None,
+                        );
                         *first = Some((r, ms(t)));
                     });
                 }
@@ -949,6 +976,7 @@ impl Pipeline {
                 first,
                 can_fall_back,
                 void_hint,
+                None,
             )?;
         let mut traced_fallback = false;
         let mut traced_start = None;
@@ -984,6 +1012,12 @@ impl Pipeline {
                 }
                 _ => radii.clone(),
             };
+            // one part of traced contours of the observation: {G ≥ 1/2} by convolution
+            let region = if is_mask {
+                TracedRegion::of(&g2, mask, composition, &g)
+            } else {
+                None
+            };
             let ((m2, f2, mask2, k2, ok2), _) = self.radius_search(
                 &r2,
                 &traced_radii,
@@ -994,6 +1028,7 @@ impl Pipeline {
                 None,
                 false,
                 None,
+                region,
             )?;
             if ok2 {
                 (geometry, part_rings, model, field_g, model_mask, kernel) =
@@ -1011,6 +1046,7 @@ impl Pipeline {
                     &check,
                     composition,
                     &grid,
+                    None,
                 )?;
             }
         }
@@ -1336,8 +1372,41 @@ fn polygons_pass(part_rings: &[Vec<Vec<Point2<f64>>>], check: &Check<'_>) -> boo
     check.passes(&mask)
 }
 
+/// Rings that are exactly the traced contours of `mask` (one part, every ring
+/// [`CurveSource::Traced`], none dropped, traced with eight-connectivity if `eight`): their
+/// `{G ≥ 1/2}` at the pixel centres is a convolution of the mask ([`crate::traced`]).
+#[derive(Clone, Copy)]
+struct TracedRegion<'a> {
+    mask: &'a Array2<bool>,
+    eight: bool,
+}
+
+impl<'a> TracedRegion<'a> {
+    /// The region of `geometry` when it is one part of traced contours of `mask`, summed.
+    fn of(
+        geometry: &PartsGeometry,
+        mask: &'a Array2<bool>,
+        composition: CompositionMode,
+        options: &GeometryOptions,
+    ) -> Option<TracedRegion<'a>> {
+        match geometry {
+            PartsGeometry::Separate(gs) if gs.len() == 1 && composition == CompositionMode::Sum => {
+                let g = &gs[0];
+                (g.dropped.is_empty() && g.reports.iter().all(|r| r.source == CurveSource::Traced))
+                    .then_some(TracedRegion {
+                        mask,
+                        eight: options.connectivity == neusoga_scalespace::Connectivity::Eight,
+                    })
+            }
+            _ => None,
+        }
+    }
+}
+
 /// One synthesis of the Betti-check search: the model at `radius`, its field, `{G ≥ 1/2}` on
-/// `grid`, the kernel, and whether the mask passes `check` ([`Check::passes`]).
+/// `grid`, the kernel, and whether the mask passes `check` ([`Check::passes`]). `traced`: the
+/// rings' region when they are traced contours (`grid` is then the pixel centres of its mask).
+#[allow(clippy::too_many_arguments)]
 fn synthesise(
     options: &PipelineOptions,
     part_rings: &[Vec<Vec<Point2<f64>>>],
@@ -1345,6 +1414,7 @@ fn synthesise(
     check: &Check<'_>,
     composition: CompositionMode,
     grid: &Grid,
+    traced: Option<TracedRegion<'_>>,
 ) -> Result<Synthesis, PipelineError> {
     let obs = check.obs;
     let (rows, cols) = obs.mask.dim();
@@ -1357,9 +1427,16 @@ fn synthesise(
         rows,
         Some(&obs.frame),
     );
-    // {G ≥ 1/2} directly: G is evaluated only near the control polygons
+    // {G ≥ 1/2} directly: G is evaluated only near the control polygons, or for traced
+    // contours by convolution of their mask (the closed form decides near-ties)
+    // (LEVEL is 1/2)
     let field = model.field()?;
-    let model_mask = field.sample_mask(grid, LEVEL)?;
+    let by_convolution =
+        traced.and_then(|t| crate::traced::traced_level_mask(t.mask, t.eight, &kernel));
+    let model_mask = match by_convolution {
+        Some(m) => m,
+        None => field.sample_mask(grid, LEVEL)?,
+    };
     let ok = check.passes(&model_mask);
     Ok((model, field, model_mask, kernel, ok))
 }

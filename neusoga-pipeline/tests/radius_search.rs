@@ -173,6 +173,15 @@ fn the_search_agrees_with_the_plain_ladder_in_fewer_syntheses() {
             a.topology.betti,
             betti_numbers(a.model_mask.view(), a.topology.connectivity)
         );
+        // {G ≥ 1/2} as reported (for traced contours a convolution of the mask) is the closed
+        // form's
+        let closed = a
+            .model
+            .field()
+            .unwrap()
+            .sample_mask(&Grid::pixel_centers(cols, rows), 0.5)
+            .unwrap();
+        assert!(a.model_mask == closed, "{name}: the model's mask");
     }
     assert!(fallbacks >= 3, "the cases include traced fallbacks");
 }
