@@ -49,6 +49,21 @@ impl Params {
             mode: Mode::Auto,
         }
     }
+
+    /// These parameters with the arithmetic fixed for an `nr × nc` mask (unless set already).
+    pub(crate) fn resolved(mut self, nr: usize, nc: usize) -> Self {
+        if self.mode == Mode::Auto {
+            self.mode = if self.wr != 1.0 || self.wc != 1.0 {
+                Mode::Float
+            } else if nr.max(nc) < (1 << 20) {
+                // |products| ≤ nr²·nc + nc³ < 2⁶² here.
+                Mode::Int64
+            } else {
+                Mode::Int128
+            };
+        }
+        self
+    }
 }
 
 /// Which number type the envelope computes in.
@@ -193,6 +208,11 @@ pub(crate) struct Scratch {
 }
 
 impl Scratch {
+    /// Buffers for rows of `nc` pixels under `p` (resolved).
+    pub(crate) fn for_params(nc: usize, p: &Params) -> Self {
+        Self::new(nc, p.mode)
+    }
+
     fn new(nc: usize, mode: Mode) -> Self {
         let n = nc + 2;
         Self {
@@ -473,18 +493,7 @@ pub(crate) fn run<S: RowSink>(
     debug_assert!(nr <= S::Out::MAX_ROWS);
     debug_assert_eq!(mask.len(), nr * nc);
     debug_assert_eq!(out.len(), nr * nc);
-    let mut p = *p;
-    p.mode = if p.mode != Mode::Auto {
-        p.mode
-    } else if p.wr != 1.0 || p.wc != 1.0 {
-        Mode::Float
-    } else if nr.max(nc) < (1 << 20) {
-        // |products| ≤ nr²·nc + nc³ < 2⁶² here.
-        Mode::Int64
-    } else {
-        Mode::Int128
-    };
-    let p = &p;
+    let p = &p.resolved(nr, nc);
     let blocks = blocks.clamp(1, nr);
     let rpb = nr.div_ceil(blocks);
     let blocks = nr.div_ceil(rpb);

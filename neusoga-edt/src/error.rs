@@ -45,4 +45,21 @@ pub enum EdtError {
         /// Number of columns of the mask.
         cols: usize,
     },
+    /// A run of [`crate::deepest`] is empty, lies outside the mask, or does not come after
+    /// the run before it (runs are sorted by row, then start, and do not overlap).
+    #[error(
+        "run {start}..{end} of row {row} is empty, outside the {rows}x{cols} mask, or not after the run before it"
+    )]
+    InvalidRun {
+        /// Row of the run.
+        row: usize,
+        /// First column of the run.
+        start: usize,
+        /// Column after the run's last.
+        end: usize,
+        /// Number of rows of the mask.
+        rows: usize,
+        /// Number of columns of the mask.
+        cols: usize,
+    },
 }

@@ -58,11 +58,16 @@
 //! The number of threads is rayon's (`RAYON_NUM_THREADS`, or run inside a
 //! `rayon::ThreadPool::install`).
 //!
+//! [`deepest`] finds the largest distance over a region given as pixel runs (the centre of its
+//! largest inscribed disc), enveloping only the rows whose vertical distances can hold it.
+//!
 //! Invalid spacing (≤ 0, NaN, infinite) is an [`EdtError`], never a panic.
 
 mod core;
+mod deepest;
 mod error;
 
+pub use deepest::{deepest, Deepest};
 pub use error::EdtError;
 
 use ndarray::{Array2, ArrayView2};
