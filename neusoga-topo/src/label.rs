@@ -823,8 +823,9 @@ pub(crate) trait Members {
     fn component_at(&self, r: usize, c: usize) -> Option<usize>;
     /// Calls `f(r, c)` for the pixels of `comp`, in raster order.
     fn component_pixels(&self, comp: &Component, f: &mut dyn FnMut(usize, usize));
-    /// Calls `f(r, c)` for the pixels of `hole`, in raster order.
-    fn hole_pixels(&self, hole: &Hole, f: &mut dyn FnMut(usize, usize));
+    /// Calls `f(r, c0, c1)` for the runs `c0..c1` of row `r` that make up `hole`, in raster
+    /// order (maximal within each row).
+    fn hole_runs_of(&self, hole: &Hole, f: &mut dyn FnMut(usize, usize, usize));
     /// `true` exactly on the pixels of holes.
     fn hole_mask(&self) -> Array2<bool>;
     /// Calls `f(hole, r, c0, c1)` for every run `c0..c1` of row `r` that lies in hole number
@@ -854,8 +855,22 @@ impl Members for Labelling {
     fn component_pixels(&self, comp: &Component, f: &mut dyn FnMut(usize, usize)) {
         pixels_with(&self.labels, &comp.bbox, comp.id as u32 + 1, f);
     }
-    fn hole_pixels(&self, hole: &Hole, f: &mut dyn FnMut(usize, usize)) {
-        pixels_with(&self.hole_labels, &hole.bbox, hole.id as u32 + 1, f);
+    fn hole_runs_of(&self, hole: &Hole, f: &mut dyn FnMut(usize, usize, usize)) {
+        let (b, id) = (&hole.bbox, hole.id as u32 + 1);
+        for r in b.row_min..=b.row_max {
+            let mut c = b.col_min;
+            while c <= b.col_max {
+                if self.hole_labels[[r, c]] == id {
+                    let c0 = c;
+                    while c <= b.col_max && self.hole_labels[[r, c]] == id {
+                        c += 1;
+                    }
+                    f(r, c0, c);
+                } else {
+                    c += 1;
+                }
+            }
+        }
     }
     fn hole_mask(&self) -> Array2<bool> {
         self.hole_labels.mapv(|h| h != 0)
@@ -890,9 +905,14 @@ impl Members for RunLabels {
         let b = &comp.bbox;
         self.for_each_pixel(comp.id as u32 + 1, b.row_min, b.row_max, f);
     }
-    fn hole_pixels(&self, hole: &Hole, f: &mut dyn FnMut(usize, usize)) {
-        let b = &hole.bbox;
-        self.for_each_pixel(HOLE | (hole.id as u32 + 1), b.row_min, b.row_max, f);
+    fn hole_runs_of(&self, hole: &Hole, f: &mut dyn FnMut(usize, usize, usize)) {
+        let (b, code) = (&hole.bbox, HOLE | (hole.id as u32 + 1));
+        for r in b.row_min..=b.row_max.min(self.rows.saturating_sub(1)) {
+            // runs of one label are maximal: a neighbouring run has another label
+            for run in self.row(r).iter().filter(|run| run.label == code) {
+                f(r, run.start as usize, run.end as usize);
+            }
+        }
     }
     fn hole_mask(&self) -> Array2<bool> {
         RunLabels::hole_mask(self)

@@ -561,7 +561,7 @@ mod tests {
                     m.component_pixels(k, &mut |r, c| v.push((r, c)));
                 }
                 if let Some(h) = hole {
-                    m.hole_pixels(h, &mut |r, c| v.push((r, c)));
+                    m.hole_runs_of(h, &mut |r, c0, c1| v.extend((c0..c1).map(|c| (r, c))));
                 }
                 v
             };

@@ -62,11 +62,12 @@ pub(crate) fn central(set: &[[usize; 2]]) -> Option<[usize; 2]> {
     best
 }
 
-/// One void per hole, in hole order, for a mask of `rows × cols` pixels. The EDT of the
-/// complement is computed on each hole's bounding box grown by one pixel (the nearest foreground
-/// pixel of a hole pixel always lies in it), then the hole's pixels are scanned; or, when the
-/// boxes together are larger than the image, once on the whole image (of the hole pixels), then
-/// one pass over the holes' runs finds every hole's deepest pixel.
+/// One void per hole, in hole order, for a mask of `rows × cols` pixels. The largest EDT value
+/// of the complement over each hole is found on the hole's bounding box grown by one pixel (the
+/// nearest foreground pixel of a hole pixel always lies in it) with [`neusoga_edt::deepest`],
+/// which envelopes only the box's rows that can hold it; or, when the boxes together are larger
+/// than the image, the EDT is computed once on the whole image (of the hole pixels), then one
+/// pass over the holes' runs finds every hole's deepest pixel.
 pub(crate) fn voids(
     (rows, cols): (usize, usize),
     holes: &[Hole],
@@ -123,10 +124,20 @@ fn voids_by(
         deepest_per_hole(holes.len(), lab, |r, c| d[[r, c]])
     } else {
         let one = |h: &Hole| {
+            // the largest distance over the hole's runs, from the EDT of the box's background
+            // (only the rows that can hold it are enveloped), then the central tied pixel
             let g = grown(&h.bbox, (rows, cols));
-            let d = neusoga_edt::distance_transform(lab.background_in(&g).view());
-            let member = |f: &mut dyn FnMut(usize, usize)| lab.hole_pixels(h, f);
-            deepest(member, |r, c| d[[r - g.row_min, c - g.col_min]])
+            let mut runs = Vec::new();
+            lab.hole_runs_of(h, &mut |r, c0, c1| {
+                runs.push([r - g.row_min, c0 - g.col_min, c1 - g.col_min]);
+            });
+            let d = neusoga_edt::deepest(lab.background_in(&g).view(), &runs).ok()??;
+            let pixels: Vec<[usize; 2]> = d
+                .pixels
+                .iter()
+                .map(|p| [p[0] + g.row_min, p[1] + g.col_min])
+                .collect();
+            central(&pixels).map(|p| (p, d.distance))
         };
         // in parallel when the boxes are worth a task each (like the EDT's own threshold)
         #[cfg(feature = "parallel")]
