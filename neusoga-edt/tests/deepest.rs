@@ -47,14 +47,22 @@ fn reference(mask: &Array2<bool>, runs: &[[usize; 3]]) -> Option<Deepest> {
     })
 }
 
-fn grid(rows: usize, cols: usize, p: f64, seed: u64) -> Array2<bool> {
-    let mut s = seed | 1;
-    Array2::from_shape_fn((rows, cols), |_| {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 11) as f64 / (1u64 << 53) as f64 > p
-    })
+/// A `rows × cols` mask with each pixel `true` with probability `p`.
+fn grid(rows: usize, cols: usize, p: f64) -> impl Strategy<Value = Array2<bool>> {
+    prop::collection::vec(prop::bool::weighted(p), rows * cols)
+        .prop_map(move |v| Array2::from_shape_vec((rows, cols), v).unwrap())
+}
+
+/// A mask and a region of it (each of `dims`), with foreground probability `p` and region
+/// probability `q`.
+fn mask_and_region() -> impl Strategy<Value = (Array2<bool>, Array2<bool>)> {
+    (
+        1usize..40,
+        1usize..40,
+        prop::sample::select(vec![1.0, 0.98, 0.9, 0.6, 0.2]),
+        0.05f64..0.95,
+    )
+        .prop_flat_map(|(rows, cols, p, q)| (grid(rows, cols, p), grid(rows, cols, q)))
 }
 
 proptest! {
@@ -63,16 +71,9 @@ proptest! {
     /// same pixels as the full transform.
     #[test]
     fn equals_the_full_transform(
-        rows in 1usize..40,
-        cols in 1usize..40,
-        p in prop::sample::select(vec![0.0, 0.02, 0.1, 0.4, 0.8]),
-        q in 0.05f64..0.95,
-        seed in any::<u64>(),
-        region_seed in any::<u64>(),
+        (mask, mut select) in mask_and_region(),
         on_foreground in any::<bool>(),
     ) {
-        let mask = grid(rows, cols, p, seed);
-        let mut select = grid(rows, cols, q, region_seed);
         if on_foreground {
             // a region inside the foreground, as a hole's pixels are
             select.zip_mut_with(&mask, |s, &m| *s &= m);
@@ -84,14 +85,13 @@ proptest! {
     /// Compact regions (discs and boxes), where most rows are skipped.
     #[test]
     fn compact_regions(
-        rows in 8usize..120,
-        cols in 8usize..120,
+        (rows, cols, specks) in (8usize..120, 8usize..120).prop_flat_map(|(rows, cols)| {
+            (Just(rows), Just(cols), prop::collection::vec((0..rows, 0..cols), 0..6))
+        }),
         cy in 0.0f64..1.0,
         cx in 0.0f64..1.0,
         radius in 1.0f64..60.0,
         square in any::<bool>(),
-        specks in 0usize..6,
-        seed in any::<u64>(),
     ) {
         let (y0, x0) = (cy * rows as f64, cx * cols as f64);
         let inside = |r: usize, c: usize| {
@@ -99,13 +99,8 @@ proptest! {
             if square { y.abs().max(x.abs()) < radius } else { y * y + x * x < radius * radius }
         };
         let mut mask = Array2::from_shape_fn((rows, cols), |(r, c)| inside(r, c));
-        // a few foreground specks inside the region
-        let mut s = seed | 1;
-        for _ in 0..specks {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            let (r, c) = ((s % rows as u64) as usize, ((s >> 20) % cols as u64) as usize);
+        // a few foreground (false) specks inside the region
+        for (r, c) in specks {
             mask[[r, c]] = false;
         }
         let region = Array2::from_shape_fn((rows, cols), |(r, c)| mask[[r, c]] && inside(r, c));
@@ -120,7 +115,7 @@ fn no_background_gives_infinity_and_layouts_are_read() {
     let d = deepest(mask.view(), &[[1, 0, 4]]).unwrap().unwrap();
     assert_eq!(d.distance, f32::INFINITY);
     assert_eq!(d.pixels.len(), 4);
-    let m = grid(9, 13, 0.3, 7);
+    let m = Array2::from_shape_fn((9, 13), |(r, c)| (r * 13 + c) % 7 != 0);
     let t = m.t();
     let tm = t.as_standard_layout().into_owned();
     let runs = runs_of(&tm);

@@ -480,14 +480,9 @@ mod tests {
     }
 
     fn masks() -> impl Strategy<Value = Array2<bool>> {
-        (1usize..18, 1usize..80, 0.05f64..0.95, any::<u64>()).prop_map(|(rows, cols, p, seed)| {
-            let mut s = seed | 1;
-            Array2::from_shape_fn((rows, cols), |_| {
-                s ^= s << 13;
-                s ^= s >> 7;
-                s ^= s << 17;
-                (s >> 11) as f64 / (1u64 << 53) as f64 > p
-            })
+        (1usize..18, 1usize..80, 0.05f64..0.95).prop_flat_map(|(rows, cols, p)| {
+            prop::collection::vec(prop::bool::weighted(p), rows * cols)
+                .prop_map(move |v| Array2::from_shape_vec((rows, cols), v).unwrap())
         })
     }
 
