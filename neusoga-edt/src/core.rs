@@ -18,7 +18,11 @@
 //! with the two bounding background pixels as extra candidates.
 //!
 //! The envelope is built with a division-free test (is the middle of three parabolas hidden?)
-//! and read back with one forward pointer. With unit spacing it runs in `i64` (or `i128` for
+//! and read back with one forward pointer. Pixels that their own column's parabola alone owns
+//! (flat rows under a straight edge, where every column stays on the envelope: 96 % of the
+//! envelope's segments on a rendered mesh like ModelNet40's stool) are reported as runs whose
+//! distance is the column distance itself, and the boundary between neighbouring columns is a
+//! shift instead of a division. With unit spacing it runs in `i64` (or `i128` for
 //! extents of 2²⁰ and more), so squared distances are integer-exact; anisotropic spacing uses
 //! `f64`.
 
@@ -122,8 +126,12 @@ impl Arith for i64 {
     fn boundary(u: i64, ku: Self, v: i64, kv: Self, _p: &Params, lo: i64, hi: i64) -> i64 {
         let num = kv - ku;
         let den = 2 * (v - u);
-        // Ceiling division for den > 0.
-        let t = -((-num).div_euclid(den));
+        // Ceiling division for den > 0 (by a shift for neighbouring columns, the usual case).
+        let t = if den == 2 {
+            (num + 1) >> 1
+        } else {
+            -((-num).div_euclid(den))
+        };
         t.clamp(lo, hi)
     }
     #[inline(always)]
@@ -326,6 +334,28 @@ pub(crate) trait Segments {
     fn segment(&mut self, x0: usize, x1: usize, s: i64, f: f64);
     /// Pixels `x0..x1` have no background at all.
     fn none(&mut self, x0: usize, x1: usize);
+    /// Pixels `x0..x1` are each nearest to the candidate of their own column, at the height
+    /// `g(x)` of `g` (the row's column distances): squared distance [`own_height`]. The
+    /// default reports them as one-pixel segments.
+    #[inline(always)]
+    fn own(&mut self, x0: usize, x1: usize, g: &[u32], p: &Params) {
+        for x in x0..x1 {
+            self.segment(x, x + 1, x as i64, own_height(g[x], p));
+        }
+    }
+}
+
+/// The height (squared distance) of the candidate of column distance `g`, exactly as the
+/// envelope reports it (`Arith::height_f64` of `Arith::key`).
+#[inline(always)]
+pub(crate) fn own_height(g: u32, p: &Params) -> f64 {
+    if p.mode == Mode::Float {
+        let g = g as f64;
+        g * g * p.wr
+    } else {
+        let g = g as i64;
+        (g * g) as f64
+    }
 }
 
 /// Pushes candidate `(w, fw)` onto the envelope stack `s[..len]`, `f[..len]`, removing the
@@ -410,8 +440,11 @@ fn row_pass_in<V: Arith, O: Segments>(
         if len == 0 {
             out.none(a, b);
         } else {
-            // Entry k owns the integers from its boundary with k − 1 to that of k + 1.
+            // Entry k owns the integers from its boundary with k − 1 to that of k + 1. Pixels
+            // that own column's candidate alone owns (flat rows: every column on the
+            // envelope) are reported in runs (`own_from..start`).
             let mut start = ai;
+            let mut own_from = ai;
             for k in 0..len {
                 let end = if k + 1 < len {
                     V::boundary(s[k], f[k], s[k + 1], f[k + 1], p, start, bi)
@@ -419,6 +452,13 @@ fn row_pass_in<V: Arith, O: Segments>(
                     bi
                 };
                 if end > start {
+                    if end == start + 1 && s[k] == start {
+                        start = end;
+                        continue;
+                    }
+                    if own_from < start {
+                        out.own(own_from as usize, start as usize, g, p);
+                    }
                     out.segment(
                         start as usize,
                         end as usize,
@@ -426,7 +466,11 @@ fn row_pass_in<V: Arith, O: Segments>(
                         V::height_f64(s[k], f[k]),
                     );
                     start = end;
+                    own_from = end;
                 }
+            }
+            if own_from < start {
+                out.own(own_from as usize, start as usize, g, p);
             }
         }
         x = b;
@@ -667,6 +711,27 @@ impl Segments for DistRow<'_> {
     fn none(&mut self, x0: usize, x1: usize) {
         if let Some(o) = self.out.get_mut(x0..x1) {
             o.fill(f32::INFINITY);
+        }
+    }
+    #[inline(always)]
+    fn own(&mut self, x0: usize, x1: usize, g: &[u32], p: &Params) {
+        if let (Some(o), Some(g)) = (self.out.get_mut(x0..x1), g.get(x0..x1)) {
+            if self.unit {
+                // √(g²) = g exactly, as `segment` computes it in f32 (g² < 2²⁴) or f64, for
+                // every g below 2²⁴ (integers there are exact in f32)
+                for (v, &gv) in o.iter_mut().zip(g) {
+                    *v = if gv < 1 << 24 {
+                        gv as f32
+                    } else {
+                        own_height(gv, p).sqrt() as f32
+                    };
+                }
+            } else {
+                // `segment`'s f64 path at d = 0
+                for (v, &gv) in o.iter_mut().zip(g) {
+                    *v = own_height(gv, p).sqrt() as f32;
+                }
+            }
         }
     }
 }

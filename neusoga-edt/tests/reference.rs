@@ -48,9 +48,10 @@ fn ulps(a: f32, b: f32) -> u32 {
     (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs() as u32
 }
 
-/// A random mask of one of several kinds: uniform noise of a given density, blobs, or lines.
+/// A random mask of one of several kinds: uniform noise of a given density, blobs, lines, or
+/// rectangles (flat rows, where every column's own candidate is on the envelope).
 fn mask_strategy() -> impl Strategy<Value = Array2<bool>> {
-    (1usize..=40, 1usize..=40, 0.0f64..=1.0, any::<u64>(), 0u8..3).prop_map(
+    (1usize..=40, 1usize..=40, 0.0f64..=1.0, any::<u64>(), 0u8..4).prop_map(
         |(nr, nc, density, seed, kind)| {
             let mut st = seed | 1;
             let mut next = move || {
@@ -70,6 +71,21 @@ fn mask_strategy() -> impl Strategy<Value = Array2<bool>> {
                         !discs.iter().any(|&(y, x, rad)| {
                             (r as f64 - y).powi(2) + (c as f64 - x).powi(2) < rad * rad
                         })
+                    })
+                }
+                3 => {
+                    // A few foreground rectangles on background (density sets how many).
+                    let boxes: Vec<[f64; 4]> = (0..(1 + (density * 5.0) as usize))
+                        .map(|_| {
+                            let (r, c) = (next() * nr as f64, next() * nc as f64);
+                            [r, c, r + 1.0 + next() * 30.0, c + 1.0 + next() * 30.0]
+                        })
+                        .collect();
+                    Array2::from_shape_fn((nr, nc), |(r, c)| {
+                        let (y, x) = (r as f64, c as f64);
+                        boxes
+                            .iter()
+                            .any(|b| y >= b[0] && y < b[2] && x >= b[1] && x < b[3])
                     })
                 }
                 _ => {
