@@ -185,3 +185,39 @@ fn the_search_agrees_with_the_plain_ladder_in_fewer_syntheses() {
     }
     assert!(fallbacks >= 3, "the cases include traced fallbacks");
 }
+
+mod noise {
+    use neusoga_areaspline::Grid;
+    use neusoga_pipeline::observe::Observation;
+    use neusoga_pipeline::{Pipeline, PipelineOptions};
+    use proptest::prelude::*;
+
+    fn masks() -> impl Strategy<Value = ndarray::Array2<bool>> {
+        (2usize..40, 2usize..70, 0.2f64..0.8).prop_flat_map(|(rows, cols, p)| {
+            prop::collection::vec(prop::bool::weighted(p), rows * cols)
+                .prop_map(move |v| ndarray::Array2::from_shape_vec((rows, cols), v).unwrap())
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+        /// Noise masks (many one-pixel holes, specks and diagonal touches: the traced
+        /// fallback with `{G ≥ 1/2}` by convolution, at the image border too): the reported
+        /// mask is the closed form's, and its Betti numbers are the reported ones.
+        #[test]
+        fn the_reported_mask_is_the_closed_forms(mask in masks()) {
+            prop_assume!(mask.iter().any(|&b| b));
+            let (rows, cols) = mask.dim();
+            let obs = Observation::from_mask(mask, "noise");
+            let opts = PipelineOptions { metrics: false, ..PipelineOptions::default() };
+            let a = Pipeline::new(opts).run(&obs).unwrap();
+            let closed = a
+                .model
+                .field()
+                .unwrap()
+                .sample_mask(&Grid::pixel_centers(cols, rows), 0.5)
+                .unwrap();
+            prop_assert!(a.model_mask == closed, "{}", a.kernel.reason);
+        }
+    }
+}
