@@ -18,7 +18,7 @@
 //! with the two bounding background pixels as extra candidates.
 //!
 //! The envelope is built with a division-free test (is the middle of three parabolas hidden?)
-//! and read back with one forward pointer. Pixels that their own column's parabola alone owns
+//! and read back with one forward pointer. Pixels owned by their own column's parabola alone
 //! (flat rows under a straight edge, where every column stays on the envelope: 96 % of the
 //! envelope's segments on a rendered mesh like ModelNet40's stool) are reported as runs whose
 //! distance is the column distance itself, and the boundary between neighbouring columns is a
@@ -441,7 +441,7 @@ fn row_pass_in<V: Arith, O: Segments>(
             out.none(a, b);
         } else {
             // Entry k owns the integers from its boundary with k − 1 to that of k + 1. Pixels
-            // that own column's candidate alone owns (flat rows: every column on the
+            // owned by their own column's candidate alone (flat rows: every column on the
             // envelope) are reported in runs (`own_from..start`).
             let mut start = ai;
             let mut own_from = ai;
