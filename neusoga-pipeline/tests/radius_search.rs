@@ -175,19 +175,26 @@ fn the_search_agrees_with_the_plain_ladder_in_fewer_syntheses() {
         );
         // {G ≥ 1/2} as reported (for traced contours a convolution of the mask) is the closed
         // form's
-        let closed = a
-            .model
-            .field()
-            .unwrap()
-            .sample_mask(&Grid::pixel_centers(cols, rows), 0.5)
-            .unwrap();
-        assert!(a.model_mask == closed, "{name}: the model's mask");
+        assert!(
+            a.model_mask == closed_form_mask(&a),
+            "{name}: the model's mask"
+        );
     }
     assert!(fallbacks >= 3, "the cases include traced fallbacks");
 }
 
+/// `{G ≥ 1/2}` of the reported model at the observation's pixel centres, by the closed form.
+fn closed_form_mask(a: &neusoga_pipeline::Abstraction) -> ndarray::Array2<bool> {
+    let (rows, cols) = a.model_mask.dim();
+    a.model
+        .field()
+        .unwrap()
+        .sample_mask(&Grid::pixel_centers(cols, rows), 0.5)
+        .unwrap()
+}
+
 mod noise {
-    use neusoga_areaspline::Grid;
+    use super::closed_form_mask;
     use neusoga_pipeline::observe::Observation;
     use neusoga_pipeline::{Pipeline, PipelineOptions};
     use proptest::prelude::*;
@@ -203,21 +210,14 @@ mod noise {
         #![proptest_config(ProptestConfig::with_cases(48))]
         /// Noise masks (many one-pixel holes, specks and diagonal touches: the traced
         /// fallback with `{G ≥ 1/2}` by convolution, at the image border too): the reported
-        /// mask is the closed form's, and its Betti numbers are the reported ones.
+        /// mask is the closed form's.
         #[test]
         fn the_reported_mask_is_the_closed_forms(mask in masks()) {
             prop_assume!(mask.iter().any(|&b| b));
-            let (rows, cols) = mask.dim();
             let obs = Observation::from_mask(mask, "noise");
             let opts = PipelineOptions { metrics: false, ..PipelineOptions::default() };
             let a = Pipeline::new(opts).run(&obs).unwrap();
-            let closed = a
-                .model
-                .field()
-                .unwrap()
-                .sample_mask(&Grid::pixel_centers(cols, rows), 0.5)
-                .unwrap();
-            prop_assert!(a.model_mask == closed, "{}", a.kernel.reason);
+            prop_assert!(a.model_mask == closed_form_mask(&a), "{}", a.kernel.reason);
         }
     }
 }
