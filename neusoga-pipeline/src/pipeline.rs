@@ -496,9 +496,10 @@ fn size_scale(rows: usize, cols: usize) -> f64 {
     rows.max(cols) as f64 / 512.0
 }
 
-/// One synthesis of the radius search: the model, its field, `{G ≥ 1/2}`, the kernel, and
-/// whether the Betti numbers were kept.
-type Synthesis = (Model, ModelField, Array2<bool>, Kernel, bool);
+/// One synthesis of the radius search: the model, its field (`None` when `{G ≥ 1/2}` came
+/// from the convolution of traced contours, which does not need it: it is built for the chosen
+/// synthesis only), `{G ≥ 1/2}`, the kernel, and whether the Betti numbers were kept.
+type Synthesis = (Model, Option<ModelField>, Array2<bool>, Kernel, bool);
 
 impl Pipeline {
     /// A pipeline with the identity segmenter and the default topology extractor.
@@ -1050,6 +1051,11 @@ impl Pipeline {
                 )?;
             }
         }
+        // the chosen synthesis's field, when its mask came by convolution
+        let field_g = match field_g {
+            Some(f) => f,
+            None => model.field()?,
+        };
         // the fallback's stage G counts as geometry, its syntheses as symbol
         timings.geometry += extra_geometry;
         timings.symbol = ms(t) - extra_geometry + first_ms;
@@ -1428,14 +1434,16 @@ fn synthesise(
         Some(&obs.frame),
     );
     // {G ≥ 1/2} directly: G is evaluated only near the control polygons, or for traced
-    // contours by convolution of their mask (the closed form decides near-ties)
-    // (LEVEL is 1/2)
-    let field = model.field()?;
+    // contours by convolution of their mask (the closed form decides near-ties; LEVEL is 1/2)
     let by_convolution =
         traced.and_then(|t| crate::traced::traced_level_mask(t.mask, t.eight, &kernel));
-    let model_mask = match by_convolution {
-        Some(m) => m,
-        None => field.sample_mask(grid, LEVEL)?,
+    let (field, model_mask) = match by_convolution {
+        Some(m) => (None, m),
+        None => {
+            let field = model.field()?;
+            let m = field.sample_mask(grid, LEVEL)?;
+            (Some(field), m)
+        }
     };
     let ok = check.passes(&model_mask);
     Ok((model, field, model_mask, kernel, ok))
