@@ -1409,9 +1409,10 @@ impl<'a> TracedRegion<'a> {
     }
 }
 
-/// One synthesis of the Betti-check search: the model at `radius`, its field, `{G ≥ 1/2}` on
-/// `grid`, the kernel, and whether the mask passes `check` ([`Check::passes`]). `traced`: the
-/// rings' region when they are traced contours (`grid` is then the pixel centres of its mask).
+/// One synthesis of the Betti-check search: the model at `radius`, its field (not built when
+/// `{G ≥ 1/2}` comes by convolution), `{G ≥ 1/2}` on `grid`, the kernel, and whether the mask
+/// passes `check` ([`Check::passes`]). `traced`: the rings' region when they are traced
+/// contours (`grid` is then the pixel centres of its mask).
 #[allow(clippy::too_many_arguments)]
 fn synthesise(
     options: &PipelineOptions,

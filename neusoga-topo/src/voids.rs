@@ -131,6 +131,8 @@ fn voids_by(
             lab.hole_runs_of(h, &mut |r, c0, c1| {
                 runs.push([r - g.row_min, c0 - g.col_min, c1 - g.col_min]);
             });
+            // (`InvalidRun` cannot occur: the hole's runs are maximal, in raster order and
+            // inside its grown box; an empty hole has no void)
             let d = neusoga_edt::deepest(lab.background_in(&g).view(), &runs).ok()??;
             let pixels: Vec<[usize; 2]> = d
                 .pixels
