@@ -311,6 +311,9 @@ impl GStore for [u32; 2] {
 pub(crate) trait RowSink: Sync {
     /// Output element.
     type Out: GStore;
+    /// Whether the output of a background pixel is the same for every pixel (the distance
+    /// sinks' 0), so that pixels of background around the object need no sweep.
+    const BACKGROUND_IS_CONSTANT: bool;
     /// Writes output row `r` from the final column distances `g` of that row; `mask` is the
     /// whole row-major `nr × g.len()` mask.
     fn write_row(
@@ -738,6 +741,7 @@ impl Segments for DistRow<'_> {
 
 impl RowSink for DistSink {
     type Out = f32;
+    const BACKGROUND_IS_CONSTANT: bool = true;
     #[inline]
     fn write_row(
         &self,
@@ -798,6 +802,7 @@ impl Segments for SqRow<'_> {
 
 impl RowSink for SqSink {
     type Out = f64;
+    const BACKGROUND_IS_CONSTANT: bool = true;
     #[inline]
     fn write_row(
         &self,
@@ -864,6 +869,8 @@ impl Segments for FeatureRow<'_> {
 
 impl RowSink for FeatureSink {
     type Out = [u32; 2];
+    // a background pixel points at itself
+    const BACKGROUND_IS_CONSTANT: bool = false;
     fn write_row(
         &self,
         mask: &[bool],

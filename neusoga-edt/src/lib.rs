@@ -52,7 +52,10 @@
 //!
 //! Separable and exact, O(rows × cols): a vertical pass computed as forward and backward sweeps
 //! across whole rows (contiguous memory, vectorised), then the Meijster / Felzenszwalb–Huttenlocher
-//! lower envelope of parabolas along each row, with the row cut at its background pixels. With
+//! lower envelope of parabolas along each row, with the row cut at its background pixels. Only
+//! the bounding box of the `true` pixels, grown by one pixel, is swept (the pixels outside are
+//! background, and no distance inside depends on them), so an object on a mostly empty canvas
+//! costs about its box. With
 //! the default feature `parallel` (rayon) the rows are cut into blocks processed on rayon's
 //! current thread pool and stitched exactly: the output is bit-identical to the serial one.
 //! The number of threads is rayon's (`RAYON_NUM_THREADS`, or run inside a
@@ -198,9 +201,84 @@ fn drive_limited<S: core::RowSink>(
         }
     };
     let mut out = vec![fill; nr * nc];
-    let blocks = blocks.unwrap_or_else(|| block_count(nr, nc, parallel));
-    core::run(data, nr, nc, &p, blocks, &sink, &mut out);
+    // The background around the object keeps `fill` (the sink's background output) unswept:
+    // only the object's bounding box grown by one pixel is transformed, in place when it spans
+    // whole rows, else as a compact copy (sweeping short rows strided across the whole array
+    // is slower than copying them).
+    let (rows, cols) = if S::BACKGROUND_IS_CONSTANT {
+        object_box(data, nr, nc)
+    } else {
+        (0..nr, 0..nc)
+    };
+    let (br, bc) = (rows.len(), cols.len());
+    let blocks = blocks.unwrap_or_else(|| block_count(br, bc, parallel));
+    let span = |r: usize| r * nc + cols.start..r * nc + cols.end;
+    if bc == nc {
+        let all = rows.start * nc..rows.end * nc;
+        if let (Some(m), Some(o)) = (data.get(all.clone()), out.get_mut(all)) {
+            core::run(m, br, bc, &p, blocks, &sink, o);
+        }
+    } else if br > 0 && bc > 0 {
+        let mut m = Vec::with_capacity(br * bc);
+        for r in rows.clone() {
+            m.extend_from_slice(data.get(span(r)).unwrap_or(&[]));
+        }
+        let mut o = vec![fill; br * bc];
+        if m.len() == o.len() {
+            core::run(&m, br, bc, &p, blocks, &sink, &mut o);
+        }
+        for (r, orow) in rows.zip(o.chunks_exact(bc)) {
+            if let Some(dst) = out.get_mut(span(r)) {
+                dst.copy_from_slice(orow);
+            }
+        }
+    }
     Array2::from_shape_vec((nr, nc), out).unwrap_or_else(|_| Array2::from_elem((nr, nc), fill))
+}
+
+/// The rows and columns of the row-major `nr × nc` mask that need a sweep: the bounding box
+/// of its `true` pixels grown by one pixel on each side (within the array; empty without any
+/// `true` pixel). Every pixel outside is background; so is the margin on each side unless it
+/// is the array's edge, and a nearest background pixel of a pixel inside is then inside
+/// (moving one that lies beyond the margin onto the margin brings it nearer), whether or not
+/// the outside of the array counts as background.
+fn object_box(
+    data: &[bool],
+    nr: usize,
+    nc: usize,
+) -> (std::ops::Range<usize>, std::ops::Range<usize>) {
+    let row = |r: usize| data.get(r * nc..(r + 1) * nc).unwrap_or(&[]);
+    let Some(first) = (0..nr).find(|&r| any_true(row(r))) else {
+        return (0..0, 0..0);
+    };
+    let last = (first..nr)
+        .rev()
+        .find(|&r| any_true(row(r)))
+        .unwrap_or(first);
+    // the columns: each row is searched only outside the columns found so far, and only
+    // where a vectorised test finds an object pixel
+    let (mut c0, mut c1) = (nc, 0);
+    for r in first..=last {
+        let x = row(r);
+        if let Some(head) = x.get(..c0).filter(|h| any_true(h)) {
+            c0 = head.iter().position(|&v| v).unwrap_or(c0);
+        }
+        let from = c1.max(c0);
+        if let Some(tail) = x.get(from..).filter(|t| any_true(t)) {
+            c1 = tail.iter().rposition(|&v| v).map_or(c1, |c| from + c + 1);
+        }
+    }
+    (
+        first.saturating_sub(1)..(last + 2).min(nr),
+        c0.saturating_sub(1)..(c1 + 1).min(nc),
+    )
+}
+
+/// Whether `row` holds a `true`, 32 pixels at a time (an OR per block vectorises).
+fn any_true(row: &[bool]) -> bool {
+    let mut blocks = row.chunks_exact(32);
+    blocks.by_ref().any(|b| b.iter().fold(false, |a, &v| a | v))
+        || blocks.remainder().contains(&true)
 }
 
 /// The Euclidean distance transform with default options (unit spacing, outside not
@@ -415,6 +493,62 @@ mod tests {
                 dr * dr + dc * dc
             };
             assert!((d(a) - d(b)).abs() < 1e-9);
+        }
+    }
+
+    /// The transform of the whole array, every pixel swept (no bounding box), in `blocks`
+    /// row blocks.
+    fn whole_sq(mask: &Array2<bool>, p: &core::Params, blocks: usize) -> Vec<f64> {
+        let (nr, nc) = mask.dim();
+        let mut out = vec![0.0; nr * nc];
+        let data = mask.as_slice().expect("standard layout");
+        core::run(data, nr, nc, p, blocks, &core::SqSink, &mut out);
+        out
+    }
+
+    proptest::proptest! {
+        /// Sweeping only the object's bounding box (grown by one pixel) gives what sweeping
+        /// every pixel gives (exactly with unit spacing, to rounding otherwise), with any
+        /// margins (none, so the box touches the edges, included), either border mode and any
+        /// number of row blocks.
+        #[test]
+        fn the_bounding_box_sweep_is_the_whole_sweep(
+            nr in 1usize..60, nc in 1usize..60, margins in proptest::array::uniform4(0usize..5),
+            density in 0.05f64..1.0, seed in proptest::prelude::any::<u64>(),
+            outside in proptest::prelude::any::<bool>(), blocks in 1usize..7,
+            spacing in proptest::sample::select(vec![(1.0, 1.0), (1.5, 0.75), (0.7, 1.3)]),
+        ) {
+            let mut st = seed | 1;
+            let [top, bottom, left, right] = margins;
+            let mask = Array2::from_shape_fn((nr, nc), |(r, c)| {
+                st ^= st << 13;
+                st ^= st >> 7;
+                st ^= st << 17;
+                r >= top && r + bottom < nr && c >= left && c + right < nc
+                    && ((st >> 11) as f64 / (1u64 << 53) as f64) < density
+            });
+            let p = EdtOptions::default()
+                .with_spacing(spacing.0, spacing.1)
+                .with_outside_is_background(outside)
+                .params()
+                .expect("valid spacing");
+            let boxed = drive_limited(
+                mask.view(), p, false, 0.0f64, core::SqSink, |v| v, usize::MAX, Some(blocks),
+            );
+            let whole = whole_sq(&mask, &p, blocks);
+            let boxed = boxed.as_slice().expect("standard layout");
+            if spacing == (1.0, 1.0) {
+                // integer arithmetic: exact
+                proptest::prop_assert_eq!(boxed, &whole[..]);
+            } else {
+                // the float envelope's boundaries are computed from column indices, which the
+                // box shifts: ties may round to the other (equally near) candidate
+                for (i, (&a, &b)) in boxed.iter().zip(&whole).enumerate() {
+                    proptest::prop_assert!(
+                        a == b || (a - b).abs() <= 1e-12 * b.abs(), "pixel {}: {} vs {}", i, a, b
+                    );
+                }
+            }
         }
     }
 }
