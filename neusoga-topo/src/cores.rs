@@ -53,6 +53,12 @@ pub fn pixel_center(pixel: [usize; 2]) -> [f64; 2] {
 /// assert_eq!(p[1].pixel, [1, 4]);
 /// ```
 pub fn local_maxima(values: ArrayView2<f32>, min_value: f32) -> Vec<Peak> {
+    local_maxima_in_bands(values, min_value, 64)
+}
+
+/// [`local_maxima`] with the rows scanned in bands of `band` rows (scanned independently, in
+/// parallel for large rasters).
+fn local_maxima_in_bands(values: ArrayView2<f32>, min_value: f32, band: usize) -> Vec<Peak> {
     let std: CowArray<f32, Ix2> = values.as_standard_layout();
     let (rows, cols) = std.dim();
     let Some(data) = std.as_slice() else {
@@ -64,9 +70,9 @@ pub fn local_maxima(values: ArrayView2<f32>, min_value: f32) -> Vec<Peak> {
     }
     // Row bands scanned independently (each reads one row beyond its ends), concatenated in
     // order: the same raster order as one scan.
-    const BAND: usize = 64;
-    let scan = |b: usize| scan_rows(data, rows, cols, thr, b * BAND, ((b + 1) * BAND).min(rows));
-    let bands = rows.div_ceil(BAND);
+    let band = band.max(1);
+    let scan = |b: usize| scan_rows(data, rows, cols, thr, b * band, ((b + 1) * band).min(rows));
+    let bands = rows.div_ceil(band);
     #[cfg(feature = "parallel")]
     let found: Vec<(Vec<Peak>, Vec<usize>)> = {
         use rayon::prelude::*;
@@ -92,7 +98,9 @@ pub fn local_maxima(values: ArrayView2<f32>, min_value: f32) -> Vec<Peak> {
 }
 
 /// The candidates of rows `r0..r1` (`r0 < r1 <= rows`): strict maxima as peaks, pixels with
-/// an equal neighbour (possible plateaus) as flat indices, both in raster order.
+/// an equal neighbour (possible plateaus) as flat indices, both in raster order. Only the
+/// columns that hold a positive value in these rows are scanned (a candidate is positive), so
+/// the empty canvas around an object costs one vectorised test per 32 pixels of its margins.
 fn scan_rows(
     data: &[f32],
     rows: usize,
@@ -103,31 +111,41 @@ fn scan_rows(
 ) -> (Vec<Peak>, Vec<usize>) {
     let mut peaks = Vec::new();
     let mut flat: Vec<usize> = Vec::new();
-    // Separable 3×3 maximum: horizontal maxima of the rows above, at and below `r`, rolled.
     let row = |r: usize| &data[r * cols..(r + 1) * cols];
-    let mut hu = vec![f32::NEG_INFINITY; cols];
-    let mut hc = vec![f32::NEG_INFINITY; cols];
-    let mut hd = vec![f32::NEG_INFINITY; cols];
+    let Some((lo, hi)) = positive_span(data, cols, r0, r1) else {
+        return (peaks, flat);
+    };
+    // Separable 3×3 maximum: horizontal maxima of the rows above, at and below `r`, rolled,
+    // over the window of the candidate columns and one more on each side (within the raster;
+    // a window's end column is never a candidate unless it is the raster's).
+    let (w0, w1) = (lo.saturating_sub(1), (hi + 1).min(cols));
+    let win = |r: usize| &row(r)[w0..w1];
+    let wn = w1 - w0;
+    let mut hu = vec![f32::NEG_INFINITY; wn];
+    let mut hc = vec![f32::NEG_INFINITY; wn];
+    let mut hd = vec![f32::NEG_INFINITY; wn];
     if r0 > 0 {
-        hmax3(row(r0 - 1), &mut hu);
+        hmax3(win(r0 - 1), &mut hu);
     }
-    hmax3(row(r0), &mut hc);
+    hmax3(win(r0), &mut hc);
     if r0 + 1 < rows {
-        hmax3(row(r0 + 1), &mut hd);
+        hmax3(win(r0 + 1), &mut hd);
     }
     const BLOCK: usize = 32;
     // the candidate test; false for NaN (f32::max ignores NaN neighbours)
     let keep =
         |v: f32, h: f32, u: f32, d: f32| (v >= h) & (v >= u) & (v >= d) & (v > 0.0) & (v >= thr);
-    let whole = cols - cols % BLOCK;
+    // the candidate columns, as window indices a..b
+    let (a, b) = (lo - w0, hi - w0);
+    let whole = a + (b - a) / BLOCK * BLOCK;
     for r in r0..r1 {
-        let cur = row(r);
-        let mut found = |c0: usize, c1: usize| {
-            for c in c0..c1 {
-                if !keep(cur[c], hc[c], hu[c], hd[c]) {
+        let cur = win(r);
+        let mut found = |j0: usize, j1: usize| {
+            for j in j0..j1 {
+                if !keep(cur[j], hc[j], hu[j], hd[j]) {
                     continue;
                 }
-                let v = cur[c];
+                let (c, v) = (w0 + j, cur[j]);
                 if has_equal_neighbour(data, rows, cols, r, c, v) {
                     flat.push(r * cols + c);
                 } else {
@@ -141,33 +159,60 @@ fn scan_rows(
         };
         // Most blocks hold no candidate: one branch-free test per block (fixed-size chunks,
         // so that it unrolls and vectorises).
-        let blocks = cur[..whole]
+        let blocks = cur[a..whole]
             .chunks_exact(BLOCK)
-            .zip(hc[..whole].chunks_exact(BLOCK))
+            .zip(hc[a..whole].chunks_exact(BLOCK))
             .zip(
-                hu[..whole]
+                hu[a..whole]
                     .chunks_exact(BLOCK)
-                    .zip(hd[..whole].chunks_exact(BLOCK)),
+                    .zip(hd[a..whole].chunks_exact(BLOCK)),
             );
-        for (b, ((v, h), (u, d))) in blocks.enumerate() {
+        for (k, ((v, h), (u, d))) in blocks.enumerate() {
             let mut any = false;
             for j in 0..BLOCK {
                 any |= keep(v[j], h[j], u[j], d[j]);
             }
             if any {
-                found(b * BLOCK, (b + 1) * BLOCK);
+                found(a + k * BLOCK, a + (k + 1) * BLOCK);
             }
         }
-        found(whole, cols);
+        found(whole, b);
         std::mem::swap(&mut hu, &mut hc);
         std::mem::swap(&mut hc, &mut hd);
         if r + 2 < rows {
-            hmax3(row(r + 2), &mut hd);
+            hmax3(win(r + 2), &mut hd);
         } else {
             hd.fill(f32::NEG_INFINITY);
         }
     }
     (peaks, flat)
+}
+
+/// The columns `lo..hi` that span every positive value of the rows `r0..r1` of the row-major
+/// raster `data` of `cols` columns (`None` without one). Each row is searched only outside
+/// the span found so far, 32 values per vectorised test.
+fn positive_span(data: &[f32], cols: usize, r0: usize, r1: usize) -> Option<(usize, usize)> {
+    const BLOCK: usize = 32;
+    let positive = |b: &[f32]| b.iter().fold(false, |a, &v| a | (v > 0.0));
+    let (mut lo, mut hi) = (cols, 0);
+    for r in r0..r1 {
+        let x = &data[r * cols..(r + 1) * cols];
+        let head = &x[..lo];
+        if let Some((k, b)) = head.chunks(BLOCK).enumerate().find(|(_, b)| positive(b)) {
+            lo = k * BLOCK + b.iter().position(|&v| v > 0.0).unwrap_or(0);
+        }
+        let from = hi.max(lo);
+        let tail = &x[from..];
+        if let Some((k, b)) = tail
+            .chunks(BLOCK)
+            .enumerate()
+            .rev()
+            .find(|(_, b)| positive(b))
+        {
+            hi = from + k * BLOCK + b.iter().rposition(|&v| v > 0.0).unwrap_or(0) + 1;
+        }
+    }
+    (lo < hi).then_some((lo, hi))
 }
 
 /// `out[c] = max(row[c-1], row[c], row[c+1])` (existing neighbours only, NaN ignored: a
@@ -533,6 +578,46 @@ mod tests {
                 .collect();
             got.sort_unstable();
             prop_assert_eq!(got, brute(&d, thr));
+        }
+
+        /// The same on rasters whose positive values lie within a different span of columns
+        /// in every row, with zeros or negative values around (an EDT on a canvas, or a
+        /// signed distance), in bands of any height: each band scans only the columns holding
+        /// its positive values, which must not change the answer.
+        #[test]
+        fn local_maxima_within_margins_match_the_definition(
+            rows in 1usize..70, cols in 1usize..140, seed in any::<u64>(), levels in 1u32..5,
+            negative in any::<bool>(), band in 1usize..9,
+        ) {
+            let mut st = seed | 1;
+            let mut next = move || {
+                st ^= st << 13;
+                st ^= st >> 7;
+                st ^= st << 17;
+                st >> 11
+            };
+            let spans: Vec<(usize, usize)> = (0..rows)
+                .map(|_| {
+                    let a = next() as usize % (cols + 1);
+                    (a, a + next() as usize % (cols + 1 - a))
+                })
+                .collect();
+            let d = Array2::from_shape_fn((rows, cols), |(r, c)| {
+                let k = next() as u32 % (levels + 1);
+                if c >= spans[r].0 && c < spans[r].1 {
+                    k as f32
+                } else if negative {
+                    -(k as f32)
+                } else {
+                    0.0
+                }
+            });
+            let mut got: Vec<_> = local_maxima_in_bands(d.view(), 0.0, band)
+                .iter()
+                .map(|p| (p.pixel[0], p.pixel[1], p.value.to_bits(), p.plateau))
+                .collect();
+            got.sort_unstable();
+            prop_assert_eq!(got, brute(&d, 0.0));
         }
     }
 }
