@@ -234,6 +234,8 @@ impl<'a> Plan<'a> {
         starts.push(corners.len());
 
         let side = 2 * n + 2;
+        // near runs this close are decided as one
+        let gap = 2 * n + 2;
         // triangle sums, zero again after each near run (every column a triangle reaches is
         // near: the window of radius n + 1 holds the corner's four pixels)
         let mut acc = vec![0.0f64; cols];
@@ -268,10 +270,9 @@ impl<'a> Plan<'a> {
                 let vy = r + n + 1 - y; // (pixel centre − corner) + n + 1/2
                 let list = &corners[starts[y - ylo]..starts[y - ylo + 1]];
                 for &(x, code) in list {
+                    // both slots, the unused one with sign 0 (branch-free: one or two
+                    // triangles per corner is unpredictable)
                     for &(q, sign) in &self.corner[code as usize] {
-                        if sign == 0.0 {
-                            break;
-                        }
                         let (_, sy) = QUADRANTS[q as usize];
                         let j = if sy > 0 { vy } else { side - 1 - vy };
                         let t = &self.tri[(q as usize * side + j) * side..][..side];
@@ -286,7 +287,10 @@ impl<'a> Plan<'a> {
                     }
                 }
             }
-            // the near runs, word by word (a run across two words is decided in two pieces)
+            // the near runs, merged across words and across gaps of at most `gap` pixels
+            // (fewer, longer loops; a far pixel decided on the way gets the mask's value,
+            // its G being 0 or 1 to rounding)
+            let mut span: Option<(usize, usize)> = None;
             for (i, &word) in near.iter().enumerate() {
                 let mut rest = word;
                 while rest != 0 {
@@ -298,8 +302,19 @@ impl<'a> Plan<'a> {
                         rest & (!0u64 << (tz + ones))
                     };
                     let start = i * 64 + tz - 64; // near bits are ≥ 64 (valid)
-                    self.decide(r, start, start + ones, &mut acc, &mut v, orow, seen)?;
+                    let end = start + ones;
+                    span = match span {
+                        Some((s0, e0)) if start <= e0 + gap => Some((s0, end)),
+                        Some((s0, e0)) => {
+                            self.decide(r, s0, e0, &mut acc, &mut v, orow, seen)?;
+                            Some((start, end))
+                        }
+                        None => Some((start, end)),
+                    };
                 }
+            }
+            if let Some((s0, e0)) = span {
+                self.decide(r, s0, e0, &mut acc, &mut v, orow, seen)?;
             }
         }
         Some(())
@@ -331,10 +346,9 @@ impl<'a> Plan<'a> {
                 continue;
             }
             let srow = &self.src[(rr - n) * cols..][a..b];
+            // branch-free: near the boundary the mask's pixels are unpredictable
             for (vv, &s) in v[a + n..b + n].iter_mut().zip(srow) {
-                if s {
-                    *vv += wi;
-                }
+                *vv += wi * f64::from(u8::from(s));
             }
         }
         for c in c0..c1 {
