@@ -307,6 +307,34 @@ impl GStore for [u32; 2] {
     }
 }
 
+/// The rows of a mask inside a larger row-major array: row `r` is the `cols` pixels from
+/// `r·stride` of `data` on (`stride ≥ cols`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct MaskRows<'a> {
+    /// The pixels from the first row's first on.
+    pub data: &'a [bool],
+    /// The distance between the starts of consecutive rows.
+    pub stride: usize,
+}
+
+impl<'a> MaskRows<'a> {
+    /// Row `r`, `cols` pixels (empty beyond the data).
+    #[inline(always)]
+    fn row(&self, r: usize, cols: usize) -> &'a [bool] {
+        self.data
+            .get(r * self.stride..r * self.stride + cols)
+            .unwrap_or(&[])
+    }
+
+    /// The rows from row `r` on.
+    fn from_row(&self, r: usize) -> MaskRows<'a> {
+        MaskRows {
+            data: self.data.get(r * self.stride..).unwrap_or(&[]),
+            stride: self.stride,
+        }
+    }
+}
+
 /// Receives one finished row of `g` and writes that row of the output.
 pub(crate) trait RowSink: Sync {
     /// Output element.
@@ -314,11 +342,11 @@ pub(crate) trait RowSink: Sync {
     /// Whether the output of a background pixel is the same for every pixel (the distance
     /// sinks' 0), so that pixels of background around the object need no sweep.
     const BACKGROUND_IS_CONSTANT: bool;
-    /// Writes output row `r` from the final column distances `g` of that row; `mask` is the
-    /// whole row-major `nr × g.len()` mask.
+    /// Writes output row `r` from the final column distances `g` of that row; `mask` holds
+    /// the whole `nr × g.len()` mask.
     fn write_row(
         &self,
-        mask: &[bool],
+        mask: MaskRows<'_>,
         nr: usize,
         r: usize,
         g: &[u32],
@@ -423,7 +451,11 @@ fn row_pass_in<V: Arith, O: Segments>(
             continue;
         }
         let a = x;
+        // and foreground runs 16 at a time (a minimum per block vectorises)
         let mut b = a + 1;
+        while b + 16 <= n && g[b..b + 16].iter().fold(u32::MAX, |m, &v| m.min(v)) != 0 {
+            b += 16;
+        }
         while b < n && g[b] != 0 {
             b += 1;
         }
@@ -480,17 +512,17 @@ fn row_pass_in<V: Arith, O: Segments>(
     }
 }
 
-/// Local forward sweep of one block (`mask` and `g` hold its rows). Returns, per column, the
-/// absolute row of the first background pixel in the block (`NONE` when there is none) if
-/// `track_first`, else an empty vector.
+/// Local forward sweep of one block (`g` holds its rows, `mask` starts at its first).
+/// Returns, per column, the absolute row of the first background pixel in the block (`NONE`
+/// when there is none) if `track_first`, else an empty vector.
 fn forward_block<T: GStore>(
-    mask: &[bool],
+    mask: MaskRows<'_>,
     g: &mut [T],
     nc: usize,
     row0: usize,
     track_first: bool,
 ) -> Vec<u32> {
-    let rows = mask.len() / nc;
+    let rows = g.len() / nc;
     let mut first = if track_first {
         vec![NONE; nc]
     } else {
@@ -499,7 +531,7 @@ fn forward_block<T: GStore>(
     for lr in 0..rows {
         let (done, rest) = g.split_at_mut(lr * nc);
         let cur = &mut rest[..nc];
-        let mrow = &mask[lr * nc..(lr + 1) * nc];
+        let mrow = mask.row(lr, nc);
         if lr == 0 {
             let big = T::put(BIG + 1);
             let zero = T::put(0);
@@ -523,10 +555,10 @@ fn forward_block<T: GStore>(
     first
 }
 
-/// Runs the whole transform of the row-major `nr × nc` mask into `out` (row-major, same size)
+/// Runs the whole transform of the `nr × nc` mask `mask` into `out` (row-major, `nr × nc`)
 /// with `blocks` row blocks (1 = serial).
 pub(crate) fn run<S: RowSink>(
-    mask: &[bool],
+    mask: MaskRows<'_>,
     nr: usize,
     nc: usize,
     p: &Params,
@@ -538,7 +570,7 @@ pub(crate) fn run<S: RowSink>(
         return;
     }
     debug_assert!(nr <= S::Out::MAX_ROWS);
-    debug_assert_eq!(mask.len(), nr * nc);
+    debug_assert!(mask.stride >= nc && mask.data.len() >= (nr - 1) * mask.stride + nc);
     debug_assert_eq!(out.len(), nr * nc);
     let p = &p.resolved(nr, nc);
     let blocks = blocks.clamp(1, nr);
@@ -550,33 +582,21 @@ pub(crate) fn run<S: RowSink>(
 
     // Phase 1: local forward sweeps.
     let firsts: Vec<Vec<u32>> = {
-        let f = |(k, (gb, mb)): (usize, (&mut [S::Out], &[bool]))| {
-            forward_block(mb, gb, nc, k * rpb, k > 0)
+        let f = |(k, gb): (usize, &mut [S::Out])| {
+            forward_block(mask.from_row(k * rpb), gb, nc, k * rpb, k > 0)
         };
         #[cfg(feature = "parallel")]
         {
             if blocks > 1 {
                 use rayon::prelude::*;
-                g.par_chunks_mut(chunk)
-                    .zip(mask.par_chunks(chunk))
-                    .enumerate()
-                    .map(f)
-                    .collect()
+                g.par_chunks_mut(chunk).enumerate().map(f).collect()
             } else {
-                g.chunks_mut(chunk)
-                    .zip(mask.chunks(chunk))
-                    .enumerate()
-                    .map(f)
-                    .collect()
+                g.chunks_mut(chunk).enumerate().map(f).collect()
             }
         }
         #[cfg(not(feature = "parallel"))]
         {
-            g.chunks_mut(chunk)
-                .zip(mask.chunks(chunk))
-                .enumerate()
-                .map(f)
-                .collect()
+            g.chunks_mut(chunk).enumerate().map(f).collect()
         }
     };
 
@@ -745,7 +765,7 @@ impl RowSink for DistSink {
     #[inline]
     fn write_row(
         &self,
-        _mask: &[bool],
+        _mask: MaskRows<'_>,
         _nr: usize,
         _r: usize,
         g: &[u32],
@@ -806,7 +826,7 @@ impl RowSink for SqSink {
     #[inline]
     fn write_row(
         &self,
-        _mask: &[bool],
+        _mask: MaskRows<'_>,
         _nr: usize,
         _r: usize,
         g: &[u32],
@@ -824,7 +844,7 @@ pub(crate) struct FeatureSink;
 
 struct FeatureRow<'a> {
     out: &'a mut [[u32; 2]],
-    mask: &'a [bool],
+    mask: MaskRows<'a>,
     g: &'a [u32],
     nr: usize,
     r: usize,
@@ -848,7 +868,7 @@ impl Segments for FeatureRow<'_> {
             let r = self.r;
             let gi = self.g[i] as usize;
             // The nearest background in column `i` is `gi` rows above or below.
-            let above = r >= gi && !self.mask.get((r - gi) * nc + i).copied().unwrap_or(true);
+            let above = r >= gi && !self.mask.row(r - gi, nc).get(i).copied().unwrap_or(true);
             let row = if above {
                 r - gi
             } else {
@@ -873,7 +893,7 @@ impl RowSink for FeatureSink {
     const BACKGROUND_IS_CONSTANT: bool = false;
     fn write_row(
         &self,
-        mask: &[bool],
+        mask: MaskRows<'_>,
         nr: usize,
         r: usize,
         g: &[u32],
@@ -916,7 +936,11 @@ mod tests {
         let mut p = Params::new(1.0, 1.0, outside);
         p.mode = mode;
         let mut out = vec![0.0; nr * nc];
-        run(mask, nr, nc, &p, blocks, &SqSink, &mut out);
+        let rows = MaskRows {
+            data: mask,
+            stride: nc,
+        };
+        run(rows, nr, nc, &p, blocks, &SqSink, &mut out);
         out
     }
 

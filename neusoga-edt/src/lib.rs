@@ -202,34 +202,54 @@ fn drive_limited<S: core::RowSink>(
     };
     let mut out = vec![fill; nr * nc];
     // The background around the object keeps `fill` (the sink's background output) unswept:
-    // only the object's bounding box grown by one pixel is transformed, in place when it spans
-    // whole rows, else as a compact copy (sweeping short rows strided across the whole array
-    // is slower than copying them).
+    // only the rows of the object's bounding box grown by one pixel are transformed, in place.
+    // When the box spans at most two thirds of the width, only the box is, compactly at the
+    // start of `out`, then moved into place (the move costs less than the background columns
+    // it skips; sweeping the short rows strided across the whole array is slower).
     let (rows, cols) = if S::BACKGROUND_IS_CONSTANT {
-        object_box(data, nr, nc)
+        let (rows, cols) = object_box(data, nr, nc);
+        let cols = if 3 * cols.len() <= 2 * nc {
+            cols
+        } else {
+            0..nc
+        };
+        (rows, cols)
     } else {
         (0..nr, 0..nc)
     };
     let (br, bc) = (rows.len(), cols.len());
+    if br == 0 || bc == 0 {
+        return Array2::from_shape_vec((nr, nc), out)
+            .unwrap_or_else(|_| Array2::from_elem((nr, nc), fill));
+    }
     let blocks = blocks.unwrap_or_else(|| block_count(br, bc, parallel));
-    let span = |r: usize| r * nc + cols.start..r * nc + cols.end;
+    let mask = core::MaskRows {
+        data: data.get(rows.start * nc + cols.start..).unwrap_or(&[]),
+        stride: nc,
+    };
     if bc == nc {
-        let all = rows.start * nc..rows.end * nc;
-        if let (Some(m), Some(o)) = (data.get(all.clone()), out.get_mut(all)) {
-            core::run(m, br, bc, &p, blocks, &sink, o);
+        if let Some(o) = out.get_mut(rows.start * nc..rows.end * nc) {
+            core::run(mask, br, bc, &p, blocks, &sink, o);
         }
-    } else if br > 0 && bc > 0 {
-        let mut m = Vec::with_capacity(br * bc);
-        for r in rows.clone() {
-            m.extend_from_slice(data.get(span(r)).unwrap_or(&[]));
+    } else if let Some(o) = out.get_mut(..br * bc) {
+        core::run(mask, br, bc, &p, blocks, &sink, o);
+        // Row i of the box moves from i·bc to (r0 + i)·nc + c0, which is not below it: moved
+        // last row first, no row overwrites one still to move. Then everything of the start
+        // that is not in the box is background again.
+        for i in (0..br).rev() {
+            out.copy_within(i * bc..(i + 1) * bc, (rows.start + i) * nc + cols.start);
         }
-        let mut o = vec![fill; br * bc];
-        if m.len() == o.len() {
-            core::run(&m, br, bc, &p, blocks, &sink, &mut o);
-        }
-        for (r, orow) in rows.zip(o.chunks_exact(bc)) {
-            if let Some(dst) = out.get_mut(span(r)) {
-                dst.copy_from_slice(orow);
+        let used = br * bc;
+        for r in 0..rows.end {
+            if r * nc >= used {
+                break;
+            }
+            let row = r * nc..(r + 1) * nc;
+            if rows.contains(&r) {
+                out[row.start..row.start + cols.start].fill(fill);
+                out[row.start + cols.end..row.end].fill(fill);
+            } else {
+                out[row].fill(fill);
             }
         }
     }
@@ -502,7 +522,8 @@ mod tests {
         let (nr, nc) = mask.dim();
         let mut out = vec![0.0; nr * nc];
         let data = mask.as_slice().expect("standard layout");
-        core::run(data, nr, nc, p, blocks, &core::SqSink, &mut out);
+        let rows = core::MaskRows { data, stride: nc };
+        core::run(rows, nr, nc, p, blocks, &core::SqSink, &mut out);
         out
     }
 
