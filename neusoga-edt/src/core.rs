@@ -327,7 +327,7 @@ impl<'a> MaskRows<'a> {
     }
 
     /// The rows from row `r` on.
-    fn from_row(&self, r: usize) -> MaskRows<'a> {
+    fn skip_rows(&self, r: usize) -> MaskRows<'a> {
         MaskRows {
             data: self.data.get(r * self.stride..).unwrap_or(&[]),
             stride: self.stride,
@@ -583,7 +583,7 @@ pub(crate) fn run<S: RowSink>(
     // Phase 1: local forward sweeps.
     let firsts: Vec<Vec<u32>> = {
         let f = |(k, gb): (usize, &mut [S::Out])| {
-            forward_block(mask.from_row(k * rpb), gb, nc, k * rpb, k > 0)
+            forward_block(mask.skip_rows(k * rpb), gb, nc, k * rpb, k > 0)
         };
         #[cfg(feature = "parallel")]
         {
