@@ -642,6 +642,9 @@ pub fn label(mask: ArrayView2<bool>, conn: Connectivity) -> Labelling {
 /// components under the dual connectivity that do not touch the border), from one raster scan
 /// with no label image (with the `parallel` feature, masks of 2¹⁶ pixels and more are scanned
 /// as bands of rows on rayon's workers, whose sets are joined at the seams: the same numbers).
+/// Only the rows from the first with a `true` pixel to the last are scanned: the rows beyond
+/// are background touching the border, and so is any background of the first and last rows
+/// scanned (beside them, or the border itself), so they change neither number.
 ///
 /// ```
 /// use ndarray::Array2;
@@ -654,6 +657,34 @@ pub fn label(mask: ArrayView2<bool>, conn: Connectivity) -> Labelling {
 /// assert_eq!((b.b0, b.b1), (1, 2));
 /// ```
 pub fn betti_numbers(mask: ArrayView2<bool>, conn: Connectivity) -> Betti {
+    match object_rows(mask) {
+        None => Betti::default(),
+        Some((r0, r1)) => betti_of_rows(mask.slice(ndarray::s![r0..r1, ..]), conn),
+    }
+}
+
+/// The rows `r0..r1` from the first row of `mask` with a `true` pixel to the last, or `None`
+/// without one. Rows in standard layout are tested 64 pixels at a time (an OR per block
+/// vectorises), from each end.
+fn object_rows(mask: ArrayView2<bool>) -> Option<(usize, usize)> {
+    let rows = mask.nrows();
+    let has_object = |r: usize| {
+        let row = mask.row(r);
+        match row.as_slice() {
+            Some(x) => x.chunks(64).any(|c| c.iter().fold(false, |a, &v| a | v)),
+            None => row.iter().any(|&v| v),
+        }
+    };
+    let first = (0..rows).find(|&r| has_object(r))?;
+    let last = (first..rows)
+        .rev()
+        .find(|&r| has_object(r))
+        .unwrap_or(first);
+    Some((first, last + 1))
+}
+
+/// [`betti_numbers`] of all the rows of `mask`.
+fn betti_of_rows(mask: ArrayView2<bool>, conn: Connectivity) -> Betti {
     // large masks: bands of rows scanned on rayon's workers, joined at their seams
     #[cfg(feature = "parallel")]
     {
@@ -988,6 +1019,22 @@ mod tests {
             let m = random_mask(rows, cols, density as f64 / 100.0, seed);
             let conn = if eight { Connectivity::Eight } else { Connectivity::Four };
             prop_assert_eq!(betti_banded(m.view(), conn, bands), betti_serial(m.view(), conn));
+        }
+
+        /// Scanning only the rows of the object gives the numbers of the whole mask, with empty
+        /// rows above and below or none (the object on the edge), also for a mask without any
+        /// object.
+        #[test]
+        fn rows_beyond_the_object_do_not_change_the_betti_numbers(
+            rows in 1usize..40, cols in 1usize..40, seed in any::<u64>(), density in 5u32..95,
+            top in 0usize..6, bottom in 0usize..6, eight in any::<bool>(),
+        ) {
+            let mut m = random_mask(rows, cols, density as f64 / 100.0, seed);
+            for r in (0..rows).filter(|&r| r < top || r + bottom >= rows) {
+                m.row_mut(r).fill(false);
+            }
+            let conn = if eight { Connectivity::Eight } else { Connectivity::Four };
+            prop_assert_eq!(betti_numbers(m.view(), conn), betti_serial(m.view(), conn));
         }
     }
 }
