@@ -144,6 +144,15 @@ impl<'a> Scene<'a> {
     }
 }
 
+/// Whether `mask` has a `true` pixel: 64 pixels per vectorised test in standard layout (an
+/// object far down a large canvas costs a fraction of a pixel-by-pixel search).
+fn any_object(mask: ArrayView2<'_, bool>) -> bool {
+    match mask.as_slice() {
+        Some(s) => s.chunks(64).any(|c| c.iter().fold(false, |a, &b| a | b)),
+        None => mask.iter().any(|&b| b),
+    }
+}
+
 pub(crate) fn check_distance(
     mask: ArrayView2<'_, bool>,
     d: ArrayView2<'_, f32>,
@@ -417,7 +426,7 @@ impl Segmenter for IdentitySegmenter {
     fn segment(&mut self, scene: &Scene<'_>) -> Result<Segmentation, PerceptError> {
         scene.validate()?;
         let mut parts = Vec::new();
-        if scene.mask.iter().any(|&b| b) {
+        if any_object(scene.mask) {
             parts.push(Part {
                 mask: scene.mask.to_owned(),
                 prompts: (0..scene.positive.len()).collect(),

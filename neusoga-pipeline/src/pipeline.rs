@@ -790,8 +790,8 @@ impl Pipeline {
         self.options.validate()?;
         let mask = &obs.mask;
         let (rows, cols) = mask.dim();
-        // `any` stops at the first object pixel: the error is raised only when there is none
-        if rows == 0 || cols == 0 || !mask.iter().any(|&b| b) {
+        // the search stops at the first object pixel: the error is raised only when there is none
+        if rows == 0 || cols == 0 || !any_object(mask) {
             return Err(PipelineError::EmptyObservation {
                 source_name: obs.source.clone(),
                 rows,
@@ -1456,6 +1456,15 @@ fn synthesise(
 fn boundary_reach(options: &PipelineOptions) -> Option<f64> {
     (options.betti_check && options.preset == Preset::ErrorBounded)
         .then_some(2.0 * options.max_error + std::f64::consts::SQRT_2)
+}
+
+/// Whether `mask` has a `true` pixel: 64 pixels per vectorised test in standard layout (an
+/// object far down a large canvas costs a fraction of a pixel-by-pixel search).
+fn any_object(mask: &Array2<bool>) -> bool {
+    match mask.as_slice() {
+        Some(s) => s.chunks(64).any(|c| c.iter().fold(false, |a, &b| a | b)),
+        None => mask.iter().any(|&b| b),
+    }
 }
 
 /// `a == b`, as one memory comparison when both are in standard layout.
