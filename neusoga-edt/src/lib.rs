@@ -53,7 +53,8 @@
 //! Separable and exact, O(rows × cols): a vertical pass computed as forward and backward sweeps
 //! across whole rows (contiguous memory, vectorised), then the Meijster / Felzenszwalb–Huttenlocher
 //! lower envelope of parabolas along each row, with the row cut at its background pixels. Only
-//! the bounding box of the `true` pixels, grown by one pixel, is swept (the pixels outside are
+//! the rows of the bounding box of the `true` pixels, grown by one pixel, are swept, and only
+//! the box itself when it spans at most two thirds of the width (the pixels outside are
 //! background, and no distance inside depends on them), so an object on a mostly empty canvas
 //! costs about its box. With
 //! the default feature `parallel` (rayon) the rows are cut into blocks processed on rayon's
