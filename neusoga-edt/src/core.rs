@@ -17,6 +17,11 @@
 //! pixel can beat that pixel inside the run, so every run of foreground is enveloped on its own
 //! with the two bounding background pixels as extra candidates.
 //!
+//! With unit spacing, a candidate of column distance `g` at distances `p` and `q` from the
+//! run's two bounding background pixels is pushed only if `g² ≤ p·q`: otherwise it is above
+//! their envelope everywhere and could only be pushed to be popped (a fifth of the candidates
+//! under a wide, deep object such as a rendered lampshade).
+//!
 //! The envelope is built with a division-free test (is the middle of three parabolas hidden?)
 //! and read back with one forward pointer. Pixels owned by their own column's parabola alone
 //! (flat rows under a straight edge, where every column stays on the envelope: 96 % of the
@@ -41,6 +46,9 @@ pub(crate) struct Params {
     pub outside: bool,
     /// Arithmetic of the envelope (set by [`run`] from the spacing and the extent).
     mode: Mode,
+    /// Whether candidates that can never be on a run's envelope are left out ([`push_run`]);
+    /// always on outside the tests, which compare against the full envelope.
+    prune: bool,
 }
 
 impl Params {
@@ -51,6 +59,7 @@ impl Params {
             wc,
             outside,
             mode: Mode::Auto,
+            prune: true,
         }
     }
 
@@ -413,6 +422,39 @@ fn push<V: Arith>(s: &mut [i64], f: &mut [V], len: &mut usize, w: i64, fw: V, p:
     *len = l + 1;
 }
 
+/// Pushes the candidates of the foreground run `a..b` of `g` whose `useful(g², p, q)` holds,
+/// where `p = u − a + 1` and `q = b − u` are a candidate's distances to the columns `a − 1`
+/// and `b` just outside the run (and whose `g` is below `BIG`).
+///
+/// With unit spacing, candidate `u` of height `g²` lies below the background candidate at
+/// `a − 1` exactly right of `x_L = u + (g² − p²)/2p`, and below the one at `b` exactly left of
+/// `x_R = u + (q² − g²)/2q`. With both present it is strictly above their envelope on the
+/// whole real line iff `x_L > x_R`, i.e. `g² > p·q`; with only the left one, strictly above
+/// it on `[a − 1, b − 1]` iff `x_L > b − 1`, i.e. `g² > p(p + 2q − 2)` (the right one: the
+/// mirror image). Such a candidate is never on the envelope over the run's pixels (the
+/// boundary of whatever precedes it there would fall beyond `b − 1`), so leaving it out
+/// changes no segment, ties included, and saves its push and later pop: most of the
+/// candidates under a wide object whose columns are deep.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn push_run<V: Arith>(
+    s: &mut [i64],
+    f: &mut [V],
+    len: &mut usize,
+    g: &[u32],
+    a: usize,
+    b: usize,
+    p: &Params,
+    useful: impl Fn(u64, u64, u64) -> bool,
+) {
+    for (u, &gu) in (a..b).zip(&g[a..b]) {
+        let g2 = u64::from(gu) * u64::from(gu);
+        if gu < BIG && useful(g2, (u - a + 1) as u64, (b - u) as u64) {
+            push(s, f, len, u as i64, V::key(u as i64, gu, p), p);
+        }
+    }
+}
+
 /// Lower envelope along one row, reported to `out` as segments covering `0..g.len()`.
 #[inline(always)]
 pub(crate) fn row_pass<O: Segments>(g: &[u32], p: &Params, sc: &mut Scratch, out: &mut O) {
@@ -460,16 +502,25 @@ fn row_pass_in<V: Arith, O: Segments>(
             b += 1;
         }
         let (ai, bi) = (a as i64, b as i64);
+        let (left, right) = (a > 0 || p.outside, b < n || p.outside);
         let mut len = 0usize;
-        if a > 0 || p.outside {
+        if left {
             push(s, f, &mut len, ai - 1, V::zero_key(ai - 1), p);
         }
-        for (u, &gu) in (a..b).zip(&g[a..b]) {
-            if gu < BIG {
-                push(s, f, &mut len, u as i64, V::key(u as i64, gu, p), p);
-            }
+        // Candidates that are nowhere strictly below the envelope of the run's bounding
+        // background candidates are not pushed (see `useful`), with unit spacing.
+        let unit = p.prune && matches!(p.mode, Mode::Int64 | Mode::Int128);
+        match (unit, left, right) {
+            (true, true, true) => push_run(s, f, &mut len, g, a, b, p, |g2, p, q| g2 <= p * q),
+            (true, true, false) => push_run(s, f, &mut len, g, a, b, p, |g2, p, q| {
+                g2 <= p.saturating_mul(p + 2 * q - 2)
+            }),
+            (true, false, true) => push_run(s, f, &mut len, g, a, b, p, |g2, p, q| {
+                g2 <= q.saturating_mul(q + 2 * p - 2)
+            }),
+            _ => push_run(s, f, &mut len, g, a, b, p, |_, _, _| true),
         }
-        if b < n || p.outside {
+        if right {
             push(s, f, &mut len, bi, V::zero_key(bi), p);
         }
         if len == 0 {
@@ -944,7 +995,60 @@ mod tests {
         out
     }
 
+    /// The segments a row's envelope reports, in order (one-pixel runs of `own` included).
+    #[derive(Default, Debug, PartialEq)]
+    struct Recorded(Vec<(u8, usize, usize, i64, u64)>);
+
+    impl Segments for Recorded {
+        fn zeros(&mut self, x0: usize, x1: usize) {
+            self.0.push((0, x0, x1, 0, 0));
+        }
+        fn segment(&mut self, x0: usize, x1: usize, s: i64, f: f64) {
+            self.0.push((1, x0, x1, s, f.to_bits()));
+        }
+        fn none(&mut self, x0: usize, x1: usize) {
+            self.0.push((2, x0, x1, 0, 0));
+        }
+    }
+
     proptest! {
+        /// Leaving out the candidates `push_run` rejects changes no segment of a row's
+        /// envelope (which candidate owns each pixel, ties included), in both integer
+        /// arithmetics and both border modes. Rows of deep columns over wide runs are where
+        /// most candidates are rejected.
+        #[test]
+        fn rejected_candidates_are_never_on_the_envelope(
+            n in 1usize..80, depth in 1u32..60, zeros in 0.0f64..0.3, none in 0.0f64..0.2,
+            seed in any::<u64>(), outside in any::<bool>(), wide in any::<bool>(),
+        ) {
+            let mut st = seed | 1;
+            let mut next = || {
+                st ^= st << 13; st ^= st >> 7; st ^= st << 17;
+                (st >> 11) as f64 / (1u64 << 53) as f64
+            };
+            let g: Vec<u32> = (0..n).map(|_| {
+                let t = next();
+                if t < zeros {
+                    0
+                } else if t < zeros + none {
+                    BIG + 1
+                } else if wide {
+                    depth - (next() * f64::from(depth).min(4.0)) as u32
+                } else {
+                    1 + (next() * f64::from(depth)) as u32
+                }
+            }).collect();
+            for mode in [Mode::Int64, Mode::Int128] {
+                let mut with = Params::new(1.0, 1.0, outside);
+                with.mode = mode;
+                let without = Params { prune: false, ..with };
+                let (mut a, mut b) = (Recorded::default(), Recorded::default());
+                row_pass(&g, &with, &mut Scratch::new(n, mode), &mut a);
+                row_pass(&g, &without, &mut Scratch::new(n, mode), &mut b);
+                prop_assert_eq!(&a, &b);
+            }
+        }
+
         /// Any number of blocks gives bit-identical output (the parallel stitching is exact).
         #[test]
         fn blocks_do_not_change_output(
