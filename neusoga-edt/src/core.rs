@@ -447,12 +447,38 @@ fn push_run<V: Arith>(
     p: &Params,
     useful: impl Fn(u64, u64, u64) -> bool,
 ) {
+    // `push` with the top two entries kept in registers across the run (`top`, then `next`;
+    // meaningful only while the stack holds at least one, resp. two entries)
+    let mut l = *len;
+    let at = |k: usize| (s[k], f[k]);
+    let mut top = if l >= 1 {
+        at(l - 1)
+    } else {
+        (0, V::zero_key(0))
+    };
+    let mut next = if l >= 2 { at(l - 2) } else { top };
     for (u, &gu) in (a..b).zip(&g[a..b]) {
         let g2 = u64::from(gu) * u64::from(gu);
-        if gu < BIG && useful(g2, (u - a + 1) as u64, (b - u) as u64) {
-            push(s, f, len, u as i64, V::key(u as i64, gu, p), p);
+        if !(gu < BIG && useful(g2, (u - a + 1) as u64, (b - u) as u64)) {
+            continue;
         }
+        let (w, fw) = (u as i64, V::key(u as i64, gu, p));
+        while l >= 2 && V::hidden(next.0, next.1, top.0, top.1, w, fw, p) {
+            l -= 1;
+            top = next;
+            if l >= 2 {
+                next = (s[l - 2], f[l - 2]);
+            }
+        }
+        if let (Some(sl), Some(fl)) = (s.get_mut(l), f.get_mut(l)) {
+            *sl = w;
+            *fl = fw;
+        }
+        next = top;
+        top = (w, fw);
+        l += 1;
     }
+    *len = l;
 }
 
 /// Lower envelope along one row, reported to `out` as segments covering `0..g.len()`.
