@@ -2,8 +2,10 @@
 //! runs, without enveloping the rows that cannot hold it.
 //!
 //! Every distance is at most the pixel's vertical distance `g` to the nearest background pixel
-//! of its column (pass 1 of the transform), so a row whose region pixels all have `g` below
-//! the largest distance found so far cannot hold a larger one. Pass 1 runs on the whole mask;
+//! of its column (pass 1 of the transform), and at most its distance `h` to the background
+//! pixels just outside its run (a hole's runs are bounded by them), so a row whose region
+//! pixels all have `min(g, h)` below the largest distance found so far cannot hold a larger
+//! one (`h` keeps out most rows across a long arm of a hole, whose `g` is the arm's length). Pass 1 runs on the whole mask;
 //! the rows are then enveloped (pass 2) in decreasing order of that bound until the bound
 //! falls below the best distance. Along one envelope segment the squared distance
 //! `(x − s)² + g(s)²` is convex in `x`, so its largest value over an interval is at an end,
@@ -90,12 +92,13 @@ pub fn deepest(
         let mrow = &m[r * nc..(r + 1) * nc];
         if r == 0 {
             for (o, &v) in cur.iter_mut().zip(mrow) {
-                *o = if v { BIG } else { 0 };
+                *o = BIG * u32::from(v);
             }
         } else {
             let above = &done[(r - 1) * nc..];
             for ((o, &a), &v) in cur.iter_mut().zip(above).zip(mrow) {
-                *o = if v { (a + 1).min(BIG) } else { 0 };
+                // (branch-free, so that the loop vectorises)
+                *o = (a + 1).min(BIG) * u32::from(v);
             }
         }
     }
@@ -106,21 +109,20 @@ pub fn deepest(
         }
     }
 
-    // the rows of the region, with their bound (the largest g over their runs)
+    // the rows of the region, with their bound: the largest over their runs' pixels of
+    // min(g, h), h the distance to the background pixels just outside the run (both are
+    // distances to a background pixel, so neither is below the pixel's distance)
     let mut rows: Vec<(u32, usize, std::ops::Range<usize>)> = Vec::new();
     let mut k = 0;
     while k < runs.len() {
         let row = runs[k][0];
         let first = k;
-        let mut bound = 0u32;
         while k < runs.len() && runs[k][0] == row {
-            let [_, a, b] = runs[k];
-            bound = g[row * nc + a..row * nc + b]
-                .iter()
-                .fold(bound, |x, &v| x.max(v));
             k += 1;
         }
-        rows.push((bound, row, first..k));
+        let mrow = &m[row * nc..(row + 1) * nc];
+        let grow = &g[row * nc..(row + 1) * nc];
+        rows.push((row_bound(mrow, grow, &runs[first..k]), row, first..k));
     }
     // largest bound first (then raster order)
     rows.sort_by(|x, y| y.0.cmp(&x.0).then(x.1.cmp(&y.1)));
@@ -155,6 +157,33 @@ pub fn deepest(
         distance: best.best,
         pixels,
     }))
+}
+
+/// The largest `min(g(x), h(x))` over the pixels of `runs` (one row's), where `g` is the row's
+/// column distances and `h(x)` the distance from `x` to the nearer of the `false` pixels of
+/// `mrow` just left and just right of its run (`BIG` on a side without one; for a hole's runs
+/// both are there): a bound on every distance of the runs.
+fn row_bound(mrow: &[bool], g: &[u32], runs: &[[usize; 3]]) -> u32 {
+    let nc = mrow.len();
+    let mut bound = 0u32;
+    for &[_, a, b] in runs {
+        let left = a > 0 && !mrow[a - 1];
+        let right = b < nc && !mrow[b];
+        // h at the run's first pixel from each side, then one step per pixel
+        let dl0 = if left { 1 } else { BIG };
+        let dr0 = if right {
+            (b - a) as u32
+        } else {
+            BIG + (b - a) as u32
+        };
+        let run_max = g[a..b]
+            .iter()
+            .zip(0u32..)
+            .map(|(&gv, j)| gv.min(dl0.saturating_add(j)).min(dr0 - j))
+            .fold(0, u32::max);
+        bound = bound.max(run_max);
+    }
+    bound
 }
 
 /// The largest distance over the runs of the enveloped rows, and its pixels.
