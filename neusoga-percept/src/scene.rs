@@ -284,7 +284,9 @@ pub trait Segmenter {
     fn name(&self) -> &str;
     /// Whether [`Segmenter::segment`] answers every scene with the scene's mask as its only part
     /// (or with no part). A pipeline may then start the geometry of the mask, and what follows
-    /// from it, before the segmentation is done. Default `false`; [`IdentitySegmenter`] says `true`.
+    /// from it, before the segmentation is done, and need not attach the distance transform to
+    /// the scene (`neusoga-pipeline` does not). Default `false`; [`IdentitySegmenter`] says
+    /// `true`.
     fn keeps_mask(&self) -> bool {
         false
     }

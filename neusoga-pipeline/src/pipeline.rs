@@ -1353,9 +1353,12 @@ fn segment(
         .iter()
         .map(|v| Prompt::new(v.center[0], v.center[1], v.radius))
         .collect();
-    let mut scene = Scene::new(mask.view())
-        .with_prompts(&positive, &negative)
-        .with_distance(edt.view());
+    let mut scene = Scene::new(mask.view()).with_prompts(&positive, &negative);
+    // (a segmenter that keeps the mask has no use for the distances, whose check would scan
+    // every pixel)
+    if !segmenter.keeps_mask() {
+        scene = scene.with_distance(edt.view());
+    }
     if let Some(img) = &obs.image {
         scene = scene.with_image(img);
     }
