@@ -18,10 +18,12 @@
 //!
 //! Real masks as well, when the data folder is there (`../shared/data`, or the third argument):
 //! every ModelNet40 file of `modelnet40/` projected in the view xy at 1024² (the CLI's
-//! `--resolution 1024`), one case each, summarised together after the table.
+//! `--resolution 1024`), or with `VIEWS` = `all` in the views xy, xz, yz and (1,1,1) (the CLI's
+//! `--view all`), one case each, summarised together after the table.
 //!
-//! Run: `cargo run --release -p neusoga-benches --example speed_vs_potrace [-- ROUNDS [K [DATA]]]`
-//! (defaults 10 rounds, K = 9, DATA = `../shared/data`; run from the workspace root or
+//! Run: `cargo run --release -p neusoga-benches --example speed_vs_potrace [-- ROUNDS [K [DATA
+//! [VIEWS]]]]` (defaults 10 rounds, K = 9, DATA = `../shared/data`, VIEWS = `xy`; run from the
+//! workspace root or
 //! `benches/`). Needs the `potrace` binary on `PATH` (Debian: `apt-get install
 //! potrace`); without it the probe says so and exits. Not part of the tests: results go to
 //! `docs/performance.md`.
@@ -124,6 +126,19 @@ fn main() {
             .find(|p| p.is_dir())
             .unwrap_or_else(|| PathBuf::from("../shared/data"))
     });
+    let views = match args.next().as_deref() {
+        None | Some("xy") => vec![View::Xy],
+        Some("all") => vec![
+            View::Xy,
+            View::Xz,
+            View::Yz,
+            View::Direction([1.0, 1.0, 1.0]),
+        ],
+        Some(other) => {
+            eprintln!("error: views must be `xy` or `all`, not `{other}`");
+            std::process::exit(2);
+        }
+    };
     if Command::new("potrace")
         .arg("--version")
         .stdout(Stdio::null())
@@ -149,14 +164,17 @@ fn main() {
     .into_iter()
     .map(|(n, m)| (n.to_string(), false, m))
     .collect();
-    let real = modelnet_1024(&data);
+    let real = modelnet_1024(&data, &views);
     if real.is_empty() {
         println!(
             "no ModelNet40 files under {}: the real masks are skipped",
             data.display()
         );
     }
-    inputs.extend(real.into_iter().map(|o| (o.source.clone(), true, o.mask)));
+    inputs.extend(
+        real.into_iter()
+            .map(|o| (format!("{} {}", o.source, o.view), true, o.mask)),
+    );
     let mut p = Pipeline::new(PipelineOptions {
         metrics: false,
         field: false,
@@ -254,13 +272,13 @@ fn main() {
     }
 }
 
-/// Every ModelNet40 file under `data/modelnet40/*/` in the view xy at 1024² (sorted by path;
+/// Every ModelNet40 file under `data/modelnet40/*/` in `views` at 1024² (sorted by path;
 /// files that fail to load are skipped with a message).
-fn modelnet_1024(data: &Path) -> Vec<Observation> {
+fn modelnet_1024(data: &Path, views: &[View]) -> Vec<Observation> {
     let files = neusoga_benches::data::modelnet_files(data);
     let opts = ObserveOptions {
         resolution: 1024,
-        views: vec![View::Xy],
+        views: views.to_vec(),
         ..ObserveOptions::default()
     };
     files
