@@ -54,10 +54,7 @@
 //!   fails: in all 11 such views of the ModelNet40 samples at 512² and 1024²), the polygons are
 //!   checked before R₀, and if they fail, R₀ is not synthesised either. The outcome differs
 //!   from the plain search only if R₀ would pass with polygons that fail at the pixel centres
-//!   (none of the samples): the traced contours are then kept instead of R₀'s fit. If they
-//!   pass, the search starts at the radius of the ladder at or below the smallest void radius
-//!   instead of R₀ (next item), and R₀ is tried only if that radius and the one above it both
-//!   pass: the same answer wherever the check passes exactly below some radius.
+//!   (none of the samples): the traced contours are then kept instead of R₀'s fit.
 //! * The radius of the ladder at or below the smallest void radius (a one-pixel hole has void
 //!   radius 1) is tried right after R₀, then the one above it (or the floor, then bisection),
 //!   instead of R₁, the floor, bisection: the same answer when the check passes exactly below
@@ -641,14 +638,7 @@ impl Pipeline {
     /// it is tried second, then the radius above it, or the floor, then bisection, instead of
     /// R₁, the floor, bisection: the same answer when the check passes exactly below some
     /// radius, in fewer syntheses when the hint is right. `first`: the synthesis at
-    /// `radii[start]`, when it was computed beforehand (beside the segmentation).
-    ///
-    /// `start > 0` (a void smaller than R₀, where R₀ fails): the search starts at the hint
-    /// `start` itself, without R₀. If it passes, the radius above it is tried; only if that
-    /// passes too is R₀ tried, then bisection. If it fails, the floor, then bisection. The
-    /// same answer as from R₀ whenever the check passes exactly below some radius (which the
-    /// bisection assumes anyway), one synthesis fewer when the hint or a smaller radius is the
-    /// answer.
+    /// `radii[0]`, when it was computed beforehand (beside the segmentation).
     #[allow(clippy::too_many_arguments)]
     fn radius_search(
         &self,
@@ -658,7 +648,6 @@ impl Pipeline {
         composition: CompositionMode,
         grid: &Grid,
         tried: &mut Vec<f64>,
-        start: usize,
         first: Option<Synthesis>,
         give_up: bool,
         polygons: Option<bool>,
@@ -666,8 +655,7 @@ impl Pipeline {
         traced: Option<TracedRegion<'_>>,
     ) -> Result<(Synthesis, bool), PipelineError> {
         let options = &self.options;
-        let start = start.min(radii.len() - 1);
-        let precomputed = first.inspect(|_| tried.push(radii[start]));
+        let precomputed = first.inspect(|_| tried.push(radii[0]));
         let mut synthesise = |k: usize| -> Result<Synthesis, PipelineError> {
             tried.push(radii[k]);
             synthesise(
@@ -682,9 +670,15 @@ impl Pipeline {
         };
         let first = match precomputed {
             Some(f) => f,
-            None => synthesise(start)?,
+            None => synthesise(0)?,
         };
         let last_k = radii.len() - 1;
+        if first.4 || last_k == 0 {
+            return Ok((first, false));
+        }
+        if give_up && !polygons.unwrap_or_else(|| polygons_pass(part_rings, check)) {
+            return Ok((first, true));
+        }
         // the largest passing radius between a failing index `lo` and a passing `hi`
         fn bisect(
             synthesise: &mut impl FnMut(usize) -> Result<Synthesis, PipelineError>,
@@ -703,43 +697,6 @@ impl Pipeline {
                 }
             }
             Ok((best, false))
-        }
-        if start > 0 {
-            // R₀ skipped: the hint first
-            let h = start;
-            if first.4 {
-                let above = synthesise(h - 1)?;
-                if !above.4 {
-                    return Ok((first, false));
-                }
-                if h == 1 {
-                    return Ok((above, false));
-                }
-                let at_r0 = synthesise(0)?;
-                return if at_r0.4 {
-                    Ok((at_r0, false))
-                } else {
-                    bisect(&mut synthesise, 0, h - 1, above)
-                };
-            }
-            if give_up && !polygons.unwrap_or_else(|| polygons_pass(part_rings, check)) {
-                return Ok((first, true));
-            }
-            if h == last_k {
-                return Ok((first, false));
-            }
-            let at_floor = synthesise(last_k)?;
-            return if at_floor.4 {
-                bisect(&mut synthesise, h, last_k, at_floor)
-            } else {
-                Ok((at_floor, false))
-            };
-        }
-        if first.4 || last_k == 0 {
-            return Ok((first, false));
-        }
-        if give_up && !polygons.unwrap_or_else(|| polygons_pass(part_rings, check)) {
-            return Ok((first, true));
         }
         if let Some(h) = hint.filter(|&h| h >= 2 && h <= last_k) {
             // the hinted radius, then the one above it (the usual case: the hint is the answer)
@@ -929,16 +886,7 @@ impl Pipeline {
             && self.options.geometry.is_none();
         // With a void smaller than R₀ (where R₀ fails), the polygons are checked before R₀:
         // if they fail, the fitted radii are not tried.
-        let small_void = radii.len() > 1 && min_void < radii[0];
-        let polygons_first = can_fall_back && small_void;
-        // when R₀ fails, a one-pixel hole is the usual cause: the first radius not above the
-        // smallest void radius is tried next, or first, without R₀, when the void is smaller
-        // than R₀
-        let void_hint = radii.iter().position(|&r| r <= min_void * (1.0 + 1e-12));
-        let start = match void_hint {
-            Some(h) if small_void => h,
-            _ => 0,
-        };
+        let polygons_first = can_fall_back && radii.len() > 1 && min_void < radii[0];
 
         // The early geometry as one part, and its stage G error (reported only if it is used).
         let mut early_error = None;
@@ -960,8 +908,7 @@ impl Pipeline {
         let segmentation = {
             let options = &self.options;
             let segmenter = &mut self.segmenter;
-            let (grid, radius, early, edt, topology) =
-                (&grid, radii[start], &early, &edt, &topology);
+            let (grid, radius, early, edt, topology) = (&grid, radii[0], &early, &edt, &topology);
             rayon::in_place_scope(|s| {
                 if let Some((g, rings, _)) = early {
                     let first = &mut first;
@@ -1039,6 +986,9 @@ impl Pipeline {
             None if polygons_first => Some(polygons_pass(&part_rings, &check)),
             p => p,
         };
+        // when R₀ fails, a one-pixel hole is the usual cause: the first radius not above the
+        // smallest void radius is tried next
+        let void_hint = radii.iter().position(|&r| r <= min_void * (1.0 + 1e-12));
         // the fitted search, unless the polygons failed before R₀ (then it gave up at once)
         let (mut chosen, gave_up) = if polygons == Some(false) {
             (None, true)
@@ -1050,7 +1000,6 @@ impl Pipeline {
                 composition,
                 &grid,
                 &mut tried,
-                start,
                 first,
                 can_fall_back,
                 polygons,
@@ -1107,7 +1056,6 @@ impl Pipeline {
                 composition,
                 &grid,
                 &mut tried,
-                0,
                 None,
                 false,
                 None,
@@ -1180,9 +1128,7 @@ impl Pipeline {
             if !reason.is_empty() {
                 reason.push_str("; ");
             }
-            let order = if start > 0 && polygons != Some(false) {
-                format!("R₀ skipped for a void smaller than it: the first at or below the smallest void radius {min_void:.3} first, then the one above (R₀ only if that passes too) or the floor, then bisection")
-            } else if void_hint.is_some_and(|h| h >= 2) {
+            let order = if void_hint.is_some_and(|h| h >= 2) {
                 format!("the first at or below the smallest void radius {min_void:.3} next, then the one above or bisection")
             } else {
                 "next step, floor, bisection".to_string()

@@ -52,9 +52,8 @@ fn early_geometry_equals_the_sequential_one() {
     // R₀ chosen both ways: by the error budget and by a smaller core
     let mut reasons = Vec::new();
     let mut observations = demo::demo_observations(192).unwrap();
-    // a disc with a one-pixel hole, a void smaller than R₀: the synthesis beside the
-    // segmentation is at the radius at or below the void's, and the Betti check goes on from
-    // it (the radius above it next)
+    // a disc with a one-pixel hole: R₀ loses the hole, so the Betti check goes on from the
+    // synthesis that ran beside the segmentation (five radii)
     let mut holed = observations[0].clone();
     holed.mask = ndarray::Array2::from_shape_fn((96, 96), |(r, c)| {
         let (x, y) = (c as f64 - 47.5, r as f64 - 47.5);
@@ -92,7 +91,7 @@ fn early_geometry_equals_the_sequential_one() {
         reasons.iter().any(|r| r.starts_with("feature size")),
         "{reasons:?}"
     );
-    assert!(longest_search >= 2, "{longest_search}");
+    assert!(longest_search > 2, "{longest_search}");
 }
 
 #[test]
