@@ -50,11 +50,6 @@
 //!   already fail, no smaller radius is tried with them and the traced contours are searched at
 //!   once. The fitted floor is synthesised only if the traced search fails too, so the outcome
 //!   is the one above whenever the smaller radii fail as the polygons do.
-//! * When the observation has a void smaller than R₀ (pixel-scale holes and slits, where R₀
-//!   fails: in all 11 such views of the ModelNet40 samples at 512² and 1024²), the polygons are
-//!   checked before R₀, and if they fail, R₀ is not synthesised either. The outcome differs
-//!   from the plain search only if R₀ would pass with polygons that fail at the pixel centres
-//!   (none of the samples): the traced contours are then kept instead of R₀'s fit.
 //! * The radius of the ladder at or below the smallest void radius (a one-pixel hole has void
 //!   radius 1) is tried right after R₀, then the one above it (or the floor, then bisection),
 //!   instead of R₁, the floor, bisection: the same answer when the check passes exactly below
@@ -506,11 +501,6 @@ fn size_scale(rows: usize, cols: usize) -> f64 {
 /// synthesis only), `{G ≥ 1/2}`, the kernel, and whether the Betti numbers were kept.
 type Synthesis = (Model, Option<ModelField>, Array2<bool>, Kernel, bool);
 
-/// The speculative first step beside the segmentation: the synthesis at R₀ (not run when the
-/// polygons, checked first, fail), whether the polygons pass (if checked first), and its time
-/// in ms.
-type FirstStep = (Option<Result<Synthesis, PipelineError>>, Option<bool>, f64);
-
 impl Pipeline {
     /// A pipeline with the identity segmenter and the default topology extractor.
     pub fn new(options: PipelineOptions) -> Self {
@@ -650,7 +640,6 @@ impl Pipeline {
         tried: &mut Vec<f64>,
         first: Option<Synthesis>,
         give_up: bool,
-        polygons: Option<bool>,
         hint: Option<usize>,
         traced: Option<TracedRegion<'_>>,
     ) -> Result<(Synthesis, bool), PipelineError> {
@@ -676,7 +665,7 @@ impl Pipeline {
         if first.4 || last_k == 0 {
             return Ok((first, false));
         }
-        if give_up && !polygons.unwrap_or_else(|| polygons_pass(part_rings, check)) {
+        if give_up && !polygons_pass(part_rings, check) {
             return Ok((first, true));
         }
         // the largest passing radius between a failing index `lo` and a passing `hi`
@@ -877,16 +866,6 @@ impl Pipeline {
             radii
         };
         let radii = ladder(initial);
-        // Error-bounded mode: if the fitted control polygons lose the topology (or a part
-        // thinner than the kernel) at every radius down to the floor (a pinched neck or slit
-        // the check cannot restore), stage G again with every ring kept as traced, whose pixel
-        // centres stay inside at R ≤ 1/2 px.
-        let can_fall_back = self.options.betti_check
-            && self.options.preset == Preset::ErrorBounded
-            && self.options.geometry.is_none();
-        // With a void smaller than R₀ (where R₀ fails), the polygons are checked before R₀:
-        // if they fail, the fitted radii are not tried.
-        let polygons_first = can_fall_back && radii.len() > 1 && min_void < radii[0];
 
         // The early geometry as one part, and its stage G error (reported only if it is used).
         let mut early_error = None;
@@ -904,7 +883,7 @@ impl Pipeline {
 
         // Segmentation on this thread, and beside it, on rayon's workers, the synthesis at R₀
         // from the early geometry.
-        let mut first: Option<FirstStep> = None;
+        let mut first: Option<(Result<Synthesis, PipelineError>, f64)> = None;
         let segmentation = {
             let options = &self.options;
             let segmenter = &mut self.segmenter;
@@ -921,19 +900,16 @@ impl Pipeline {
                             target: achievable_betti(betti_obs, g),
                             conn,
                         };
-                        let polygons = polygons_first.then(|| polygons_pass(rings, &check));
-                        let r = (polygons != Some(false)).then(|| {
-                            synthesise(
-                                options,
-                                rings,
-                                radius,
-                                &check,
-                                CompositionMode::Sum,
-                                grid,
-                                None,
-                            )
-                        });
-                        *first = Some((r, polygons, ms(t)));
+                        let r = synthesise(
+                            options,
+                            rings,
+                            radius,
+                            &check,
+                            CompositionMode::Sum,
+                            grid,
+                            None,
+                        );
+                        *first = Some((r, ms(t)));
                     });
                 }
                 segment(segmenter.as_mut(), obs, edt, topology)
@@ -946,27 +922,26 @@ impl Pipeline {
         // Geometry.
         let t = Instant::now();
         let mut first_ms = 0.0;
-        let (mut geometry, mut part_rings, composition, first, polygons) =
-            match (is_mask, early, early_error) {
-                (true, _, Some(e)) => return Err(e.into()),
-                (true, Some((g, rings, ms_g)), None) => {
-                    timings.geometry = ms_g;
-                    let (first, polygons) = match first {
-                        Some((r, polygons, ms_s)) => {
-                            first_ms = ms_s;
-                            (r.transpose()?, polygons)
-                        }
-                        None => (None, None),
-                    };
-                    (g, rings, CompositionMode::Sum, first, polygons)
-                }
-                _ => {
-                    let (g, rings, c) =
-                        self.geometry(&segmentation, &params.geometry, rows, cols)?;
-                    timings.geometry = ms(t);
-                    (g, rings, c, None, None)
-                }
-            };
+        let (mut geometry, mut part_rings, composition, first) = match (is_mask, early, early_error)
+        {
+            (true, _, Some(e)) => return Err(e.into()),
+            (true, Some((g, rings, ms_g)), None) => {
+                timings.geometry = ms_g;
+                let first = match first {
+                    Some((r, ms_s)) => {
+                        first_ms = ms_s;
+                        Some(r?)
+                    }
+                    None => None,
+                };
+                (g, rings, CompositionMode::Sum, first)
+            }
+            _ => {
+                let (g, rings, c) = self.geometry(&segmentation, &params.geometry, rows, cols)?;
+                timings.geometry = ms(t);
+                (g, rings, c, None)
+            }
+        };
 
         // Symbol, with the Betti check (the synthesis beside the segmentation counts here).
         let t = Instant::now();
@@ -979,21 +954,20 @@ impl Pipeline {
             target: achievable_betti(betti_obs, geometry),
             conn,
         };
+        // Error-bounded mode: if the fitted control polygons lose the topology (or a part
+        // thinner than the kernel) at every radius down to the floor (a pinched neck or slit
+        // the check cannot restore), stage G again with every ring kept as traced, whose pixel
+        // centres stay inside at R ≤ 1/2 px.
+        let can_fall_back = self.options.betti_check
+            && self.options.preset == Preset::ErrorBounded
+            && self.options.geometry.is_none();
         let mut tried = Vec::new();
         let check = check_for(&geometry);
-        // the polygons checked before R₀ (beside the segmentation, or here)
-        let polygons = match polygons {
-            None if polygons_first => Some(polygons_pass(&part_rings, &check)),
-            p => p,
-        };
         // when R₀ fails, a one-pixel hole is the usual cause: the first radius not above the
         // smallest void radius is tried next
         let void_hint = radii.iter().position(|&r| r <= min_void * (1.0 + 1e-12));
-        // the fitted search, unless the polygons failed before R₀ (then it gave up at once)
-        let (mut chosen, gave_up) = if polygons == Some(false) {
-            (None, true)
-        } else {
-            let (synthesis, gave_up) = self.radius_search(
+        let ((mut model, mut field_g, mut model_mask, mut kernel, ok), gave_up) = self
+            .radius_search(
                 &part_rings,
                 &radii,
                 &check,
@@ -1002,13 +976,9 @@ impl Pipeline {
                 &mut tried,
                 first,
                 can_fall_back,
-                polygons,
                 void_hint,
                 None,
             )?;
-            (Some(synthesis), gave_up)
-        };
-        let ok = chosen.as_ref().is_some_and(|c| c.4);
         let mut traced_fallback = false;
         let mut traced_start = None;
         let mut extra_geometry = 0.0;
@@ -1059,25 +1029,18 @@ impl Pipeline {
                 None,
                 false,
                 None,
-                None,
                 region,
             )?;
             if ok2 {
-                (geometry, part_rings) = (g2, r2);
-                chosen = Some((m2, f2, mask2, k2, ok2));
+                (geometry, part_rings, model, field_g, model_mask, kernel) =
+                    (g2, r2, m2, f2, mask2, k2);
                 params.geometry = g;
                 traced_fallback = true;
             } else if gave_up {
-                chosen = None;
-            }
-        }
-        let (model, field_g, model_mask, kernel, _) = match chosen {
-            Some(c) => c,
-            None => {
                 // as if the fitted search had gone on: its floor loses the least
                 let floor_r = radii[radii.len() - 1];
                 tried.push(floor_r);
-                synthesise(
+                (model, field_g, model_mask, kernel, _) = synthesise(
                     &self.options,
                     &part_rings,
                     floor_r,
@@ -1085,9 +1048,9 @@ impl Pipeline {
                     composition,
                     &grid,
                     None,
-                )?
+                )?;
             }
-        };
+        }
         // the chosen synthesis's field, when its mask came by convolution
         let field_g = match field_g {
             Some(f) => f,
@@ -1141,9 +1104,7 @@ impl Pipeline {
                 kernel.radius()
             ));
         }
-        let skipped = polygons == Some(false);
         let reason = match (traced_fallback, gave_up) {
-            (true, true) if skipped => format!("{reason}; with a void smaller than R₀ ({min_void:.3} px) the fitted control polygons were checked first, at the pixel centres (R → 0), and fail there, so no fitted radius was tried and every ring keeps its traced contour"),
             (true, true) => format!("{reason}; the fitted control polygons fail the check even at the pixel centres (R → 0), so every ring keeps its traced contour"),
             (true, false) => format!("{reason}; no radius kept the topology with the fitted control polygons, so every ring keeps its traced contour"),
             _ => reason,

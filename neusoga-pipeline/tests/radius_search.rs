@@ -2,8 +2,6 @@
 //! polygons that lose a part): the pipeline's answer is checked against the search it
 //! replaces, redone here by hand on the fitted control polygons (R₀, R₁, the floor, then
 //! bisection over the ladder R₀·step^k), and it may not need more syntheses than that search.
-//! Where the pipeline skipped the fitted radii (its polygons, checked first, fail at the pixel
-//! centres), that search must find no radius either.
 //! Needs `../shared/data` (skips with a message without it).
 
 use nalgebra::Point2;
@@ -111,12 +109,7 @@ fn the_search_agrees_with_the_plain_ladder_in_fewer_syntheses() {
         let a = p.run(&obs).unwrap();
         let name = format!("{file} {} {resolution}²", obs.view);
         let k = &a.kernel;
-        // a search case: R₀ failed, or was not tried (the polygons, checked first because of a
-        // void smaller than R₀, failed)
-        assert!(
-            k.tried.len() > 1 || k.tried[0] != k.initial_radius,
-            "{name}: R₀ passes, not a search case"
-        );
+        assert!(k.tried.len() > 1, "{name}: R₀ passes, not a search case");
 
         // the fitted polygons, searched as before
         let fitted =
