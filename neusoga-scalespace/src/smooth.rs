@@ -1,6 +1,7 @@
 //! Arc-length resampling, periodic Gaussian smoothing and the paper's coarse/fine fusion.
 
 use std::cell::RefCell;
+use std::collections::HashMap;
 use std::sync::Arc;
 
 use nalgebra::Point2;
@@ -186,14 +187,31 @@ pub(crate) fn conv_direct(s: &[Complex64], sigma: f64) -> Vec<Complex64> {
         .collect()
 }
 
+/// Forward and inverse plans of one length.
+type Plans = (Arc<dyn Fft<f64>>, Arc<dyn Fft<f64>>);
+
 thread_local! {
-    static PLANNER: RefCell<FftPlanner<f64>> = RefCell::new(FftPlanner::new());
+    /// This thread's plans by length.
+    static PLANS: RefCell<HashMap<usize, Plans>> = RefCell::new(HashMap::new());
 }
 
-fn plans(n: usize) -> (Arc<dyn Fft<f64>>, Arc<dyn Fft<f64>>) {
-    PLANNER.with(|p| {
-        let mut p = p.borrow_mut();
-        (p.plan_fft_forward(n), p.plan_fft_inverse(n))
+/// The forward and inverse FFT plans of length `n`, each length planned by a fresh planner.
+///
+/// A planner that has planned other lengths may build another algorithm for the same length
+/// (rustfft reuses what it has cached: seen for n = 7776), whose results differ in the last
+/// bits. With one planner per thread, a ring's fusion would then depend on which rings its
+/// thread had fused before, and stage G's output on the scheduling. Planning every length
+/// afresh makes the plans, and so the fusion, a function of the length alone.
+fn plans(n: usize) -> Plans {
+    PLANS.with(|cache| {
+        cache
+            .borrow_mut()
+            .entry(n)
+            .or_insert_with(|| {
+                let mut p = FftPlanner::new();
+                (p.plan_fft_forward(n), p.plan_fft_inverse(n))
+            })
+            .clone()
     })
 }
 
@@ -556,5 +574,36 @@ fn to_fusion(f: Blend) -> Fusion {
         detail: f.3,
         weight: f.4,
         hybrid: to_points(&f.5),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The smoothing of a signal is a function of the signal alone, whatever lengths this
+    /// thread planned before: a warm planner builds another algorithm for 7776 samples after
+    /// these lengths (which changed stage G's output with the scheduling).
+    #[test]
+    fn convolution_does_not_depend_on_the_lengths_planned_before() {
+        let n = 7776;
+        let signal: Vec<Complex64> = (0..n)
+            .map(|i| {
+                let t = i as f64 * std::f64::consts::TAU / n as f64;
+                Complex64::new(t.cos() + 0.01 * (37.0 * t).sin(), t.sin())
+            })
+            .collect();
+        let smooth = |s: &[Complex64]| Spectrum::new(s).convolve(6.0);
+        let fresh = {
+            let s = signal.clone();
+            std::thread::spawn(move || smooth(&s)).join().unwrap()
+        };
+        for m in [
+            12, 24, 36, 48, 60, 96, 100, 120, 125, 128, 144, 150, 200, 216, 250, 256, 500, 512,
+            600, 750, 768, 1024,
+        ] {
+            plans(m);
+        }
+        assert_eq!(smooth(&signal), fresh);
     }
 }
