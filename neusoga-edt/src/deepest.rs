@@ -5,9 +5,9 @@
 //! of its column (pass 1 of the transform), and at most its distance `h` to the background
 //! pixels just outside its run (a hole's runs are bounded by them), so a row whose region
 //! pixels all have `min(g, h)` below the largest distance found so far cannot hold a larger
-//! one (`h` keeps out most rows across a long arm of a hole, whose `g` is the arm's length). Pass 1 runs on the whole mask;
-//! the rows are then enveloped (pass 2) in decreasing order of that bound until the bound
-//! falls below the best distance. Along one envelope segment the squared distance
+//! one (`h` keeps out most rows across a long arm of a hole, whose `g` is the arm's length).
+//! Pass 1 runs on the whole mask; the rows are then enveloped (pass 2) in decreasing order of
+//! that bound until the bound falls below the best distance. Along one envelope segment the squared distance
 //! `(x − s)² + g(s)²` is convex in `x`, so its largest value over an interval is at an end,
 //! and the pixels that attain it lie at the ends too.
 
