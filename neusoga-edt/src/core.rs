@@ -19,7 +19,7 @@
 //!
 //! With unit spacing, a candidate of column distance `g` at distances `p` and `q` from the
 //! run's two bounding background pixels is pushed only if `g² ≤ p·q`: otherwise it is above
-//! their envelope everywhere and could only be pushed to be popped (a fifth of the candidates
+//! their envelope everywhere and could only be pushed to be popped (a quarter of the candidates
 //! under a wide, deep object such as a rendered lampshade).
 //!
 //! The envelope is built with a division-free test (is the middle of three parabolas hidden?)
