@@ -501,6 +501,9 @@ fn size_scale(rows: usize, cols: usize) -> f64 {
 /// synthesis only), `{G ≥ 1/2}`, the kernel, and whether the Betti numbers were kept.
 type Synthesis = (Model, Option<ModelField>, Array2<bool>, Kernel, bool);
 
+/// A synthesis before the check: [`Synthesis`] without the verdict.
+type Rendered = (Model, Option<ModelField>, Array2<bool>, Kernel);
+
 impl Pipeline {
     /// A pipeline with the identity segmenter and the default topology extractor.
     pub fn new(options: PipelineOptions) -> Self {
@@ -804,54 +807,72 @@ impl Pipeline {
         let mut params = self.parameters(rows, cols);
 
         // With a segmenter that keeps the mask, stage G of the mask does not wait for stages
-        // E, T and the segmentation: it runs on the other core meanwhile, and the first
-        // synthesis of the Betti check runs beside the segmentation (both are used only if the
-        // segmentation is indeed the mask as one part).
+        // E, T and the segmentation: it runs on the other core meanwhile. Right after it, on
+        // that core, the first synthesis of the Betti check is rendered: at R₀ if stages E and
+        // T are done by then, else at the radius the cores most likely give, the error
+        // budget's (or the given radius), when the mask is thick enough for that (`thick`).
+        // Only its check is left for after the segmentation; a rendering at another radius
+        // than R₀ is discarded. All of it is used only if the segmentation is indeed the mask
+        // as one part.
         let speculate = self.segmenter.keeps_mask();
+        let d = self.options.degree;
+        let r_err = 0.5 * (d as f64 + 1.0) * CORNER_FACTOR * params.max_error / corner_cut(d);
+        let guess = self
+            .options
+            .radius
+            .unwrap_or_else(|| r_err.max(self.options.min_radius));
+        // the first radius itself, once stages E and T are done
+        let known = std::sync::OnceLock::new();
+        let grid = Grid::pixel_centers(cols, rows);
         let mut early: Option<(Result<MaskGeometry, GeomError>, f64)> = None;
+        let mut early_render: Option<(f64, Result<Rendered, PipelineError>, f64)> = None;
+        // (`front` borrows the pipeline mutably)
+        let options = self.options.clone();
         let (edt, topology) = rayon::in_place_scope(|s| {
             if speculate {
-                let (early, g) = (&mut early, &params.geometry);
+                let (early, early_render) = (&mut early, &mut early_render);
+                let (options, g, grid, known) = (&options, &params.geometry, &grid, &known);
                 s.spawn(move |_| {
                     let t = Instant::now();
                     let r = neusoga_scalespace::abstract_mask(mask.view(), g);
-                    *early = Some((r, ms(t)));
+                    let ms_g = ms(t);
+                    if let Ok(g) = &r {
+                        let t = Instant::now();
+                        let radius = match known.get() {
+                            Some(&r0) => Some(r0),
+                            None => thick(&g.contours, guess).then_some(guess),
+                        };
+                        if let Some(radius) = radius {
+                            let part = std::slice::from_ref(&g.rings);
+                            let rendered = render(
+                                options,
+                                part,
+                                radius,
+                                obs,
+                                CompositionMode::Sum,
+                                grid,
+                                None,
+                            );
+                            *early_render = Some((radius, rendered, ms(t)));
+                        }
+                    }
+                    *early = Some((r, ms_g));
                 });
             }
-            self.front(obs, &mut timings)
+            let front = self.front(obs, &mut timings);
+            if let Ok((_, topology)) = &front {
+                // (ignored when already set: it is set only here)
+                let _ = known.set(first_radius(&options, r_err, topology).0);
+            }
+            front
         })?;
 
         // The kernel radii of the Betti check (from the topology's cores).
         let betti_obs = topology.betti;
         let conn = topology.connectivity;
-        // the smallest finite positive radius (+∞ without one)
-        let smallest = |radii: &mut dyn Iterator<Item = f64>| {
-            radii
-                .filter(|r| r.is_finite() && *r > 0.0)
-                .fold(f64::INFINITY, f64::min)
-        };
-        let min_core = smallest(&mut topology.cores.iter().map(|c| c.radius));
         // The smallest void radius bounds the first radius of the traced fallback's search (below)
-        let min_void = smallest(&mut topology.voids.iter().map(|v| v.radius));
-        let d = self.options.degree;
-        let (initial, from_error, from_features) = match self.options.radius {
-            Some(r) => (r, None, None),
-            None => {
-                let h = CORNER_FACTOR * params.max_error / corner_cut(d);
-                let r_err = 0.5 * (d as f64 + 1.0) * h;
-                let r_feat = if min_core.is_finite() {
-                    min_core.max(self.options.min_radius)
-                } else {
-                    r_err
-                };
-                (
-                    r_err.min(r_feat).max(self.options.min_radius),
-                    Some(r_err),
-                    Some(r_feat),
-                )
-            }
-        };
-        let grid = Grid::pixel_centers(cols, rows);
+        let min_void = smallest_radius(topology.voids.iter().map(|v| v.radius));
+        let (initial, from_error, from_features) = first_radius(&self.options, r_err, &topology);
         // Candidate radii R₀·step^k down to the floor; the Betti check picks the first (largest)
         // that keeps the topology: R₀, then R₁, then the floor, then bisection over k between
         // them (at most 3 + ⌈log₂ K⌉ syntheses instead of K + 1; usually 1 or 2).
@@ -891,6 +912,11 @@ impl Pipeline {
             rayon::in_place_scope(|s| {
                 if let Some((g, rings, _)) = early {
                     let first = &mut first;
+                    // the rendering done beside stages E and T, if at this radius
+                    let rendered = early_render
+                        .take()
+                        .filter(|e| e.0 == radius)
+                        .map(|(_, r, ms_r)| (r, ms_r));
                     s.spawn(move |_| {
                         let t = Instant::now();
                         let check = Check {
@@ -900,16 +926,22 @@ impl Pipeline {
                             target: achievable_betti(betti_obs, g),
                             conn,
                         };
-                        let r = synthesise(
-                            options,
-                            rings,
-                            radius,
-                            &check,
-                            CompositionMode::Sum,
-                            grid,
-                            None,
-                        );
-                        *first = Some((r, ms(t)));
+                        let (r, before) = match rendered {
+                            Some((r, ms_r)) => (r.map(|x| checked(x, &check)), ms_r),
+                            None => (
+                                synthesise(
+                                    options,
+                                    rings,
+                                    radius,
+                                    &check,
+                                    CompositionMode::Sum,
+                                    grid,
+                                    None,
+                                ),
+                                0.0,
+                            ),
+                        };
+                        *first = Some((r, before + ms(t)));
                     });
                 }
                 segment(segmenter.as_mut(), obs, edt, topology)
@@ -1417,6 +1449,67 @@ impl<'a> TracedRegion<'a> {
 /// passes `check` ([`Check::passes`]). `traced`: the rings' region when they are traced
 /// contours (`grid` is then the pixel centres of its mask).
 #[allow(clippy::too_many_arguments)]
+/// Whether every component that `contours` bound (an outer ring less the holes directly in
+/// it) has an area of at least `r` times its perimeter, holes included: a strip of
+/// half-width `r` has about that ratio, and a disc of radius `2r`. A mask this thick has,
+/// most likely, no structural core of a radius below `r` (a thinner part or component brings
+/// the ratio of its component down), so that the first radius of the Betti check is the
+/// error budget's.
+fn thick(contours: &[neusoga_scalespace::Contour], r: f64) -> bool {
+    let mut area = vec![0.0f64; contours.len()];
+    let mut perimeter = vec![0.0f64; contours.len()];
+    for (i, c) in contours.iter().enumerate() {
+        let k = if c.is_hole {
+            match c.parent {
+                Some(k) if k < contours.len() => k,
+                _ => continue,
+            }
+        } else {
+            i
+        };
+        // (holes have negative areas)
+        area[k] += c.signed_area;
+        perimeter[k] += c.length();
+    }
+    contours
+        .iter()
+        .zip(area.iter().zip(&perimeter))
+        .all(|(c, (&a, &p))| c.is_hole || a >= r * p)
+}
+
+/// The smallest finite positive radius (+∞ without one).
+fn smallest_radius(radii: impl Iterator<Item = f64>) -> f64 {
+    radii
+        .filter(|r| r.is_finite() && *r > 0.0)
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The first kernel radius R₀ of the Betti check, with the radii the error budget and the
+/// feature size allow (`None` when the radius is given): the given one, else the error
+/// budget's `r_err` bounded by the smallest core radius, at least `min_radius`.
+fn first_radius(
+    options: &PipelineOptions,
+    r_err: f64,
+    topology: &Topology,
+) -> (f64, Option<f64>, Option<f64>) {
+    match options.radius {
+        Some(r) => (r, None, None),
+        None => {
+            let min_core = smallest_radius(topology.cores.iter().map(|c| c.radius));
+            let r_feat = if min_core.is_finite() {
+                min_core.max(options.min_radius)
+            } else {
+                r_err
+            };
+            (
+                r_err.min(r_feat).max(options.min_radius),
+                Some(r_err),
+                Some(r_feat),
+            )
+        }
+    }
+}
+
 fn synthesise(
     options: &PipelineOptions,
     part_rings: &[Vec<Vec<Point2<f64>>>],
@@ -1426,7 +1519,35 @@ fn synthesise(
     grid: &Grid,
     traced: Option<TracedRegion<'_>>,
 ) -> Result<Synthesis, PipelineError> {
-    let obs = check.obs;
+    let rendered = render(
+        options,
+        part_rings,
+        radius,
+        check.obs,
+        composition,
+        grid,
+        traced,
+    )?;
+    Ok(checked(rendered, check))
+}
+
+/// A rendered synthesis with the verdict of `check` on its `{G ≥ 1/2}`.
+fn checked((model, field, model_mask, kernel): Rendered, check: &Check<'_>) -> Synthesis {
+    let ok = check.passes(&model_mask);
+    (model, field, model_mask, kernel, ok)
+}
+
+/// The model of `part_rings` with the kernel of radius `radius`, and its `{G ≥ 1/2}` at the
+/// pixel centres of `obs` (`grid`), before any check.
+fn render(
+    options: &PipelineOptions,
+    part_rings: &[Vec<Vec<Point2<f64>>>],
+    radius: f64,
+    obs: &Observation,
+    composition: CompositionMode,
+    grid: &Grid,
+    traced: Option<TracedRegion<'_>>,
+) -> Result<Rendered, PipelineError> {
     let (rows, cols) = obs.mask.dim();
     let kernel = Kernel::from_radius(options.degree, radius)?;
     let model = build_model(
@@ -1449,8 +1570,7 @@ fn synthesise(
             (Some(field), m)
         }
     };
-    let ok = check.passes(&model_mask);
-    Ok((model, field, model_mask, kernel, ok))
+    Ok((model, field, model_mask, kernel))
 }
 
 /// The reach of the boundary check, `2E + √2` px: with the check on in the error-bounded mode,
@@ -1537,4 +1657,47 @@ fn lost_features(
         ));
     }
     lost
+}
+
+#[cfg(test)]
+mod tests {
+    use super::thick;
+    use ndarray::Array2;
+    use neusoga_scalespace::{trace, TraceOptions};
+
+    fn contours(mask: &Array2<bool>) -> Vec<neusoga_scalespace::Contour> {
+        trace(mask.view(), &TraceOptions::default())
+    }
+
+    /// The area-to-perimeter test of the early rendering: a 40 px square (ratio ≈ 10) is thick
+    /// at 2.17 px, a 3 px wide strip (≈ 1.4) is not, nor the square with a hole that leaves a
+    /// 3 px frame, nor the square beside a small second component (each component counts).
+    #[test]
+    fn thick_asks_every_component() {
+        let r = 2.17;
+        let square = Array2::from_shape_fn((60, 60), |(y, x)| {
+            (10..50).contains(&y) && (10..50).contains(&x)
+        });
+        assert!(thick(&contours(&square), r));
+        let strip = Array2::from_shape_fn((60, 60), |(y, x)| {
+            (10..50).contains(&y) && (10..13).contains(&x)
+        });
+        assert!(!thick(&contours(&strip), r));
+        let frame = Array2::from_shape_fn((60, 60), |(y, x)| {
+            square[[y, x]] && !((13..47).contains(&y) && (13..47).contains(&x))
+        });
+        assert!(!thick(&contours(&frame), r));
+        // the square's frame is thick again once the hole is small
+        let holed = Array2::from_shape_fn((60, 60), |(y, x)| {
+            square[[y, x]] && !((28..32).contains(&y) && (28..32).contains(&x))
+        });
+        assert!(thick(&contours(&holed), r));
+        let mut two = square.clone();
+        for y in 53..56 {
+            for x in 53..56 {
+                two[[y, x]] = true;
+            }
+        }
+        assert!(!thick(&contours(&two), r));
+    }
 }

@@ -1,7 +1,7 @@
 //! Stage G of the mask runs concurrently with stages E, T and the segmentation, and the first
-//! synthesis of the Betti check beside the segmentation, when the segmenter keeps the mask: the
-//! result must be the one the sequential order gives, and a segmenter that claims to keep the
-//! mask but does not must still be honoured.
+//! synthesis of the Betti check is rendered right after it (checked beside the segmentation),
+//! when the segmenter keeps the mask: the result must be the one the sequential order gives,
+//! and a segmenter that claims to keep the mask but does not must still be honoured.
 
 use neusoga_percept::{IdentitySegmenter, Part, PerceptError, Scene, Segmentation, Segmenter};
 use neusoga_pipeline::{demo, Pipeline, PipelineOptions};
@@ -92,6 +92,37 @@ fn early_geometry_equals_the_sequential_one() {
         "{reasons:?}"
     );
     assert!(longest_search > 2, "{longest_search}");
+}
+
+/// A thick square with a 3 × 3 px blob on a one-pixel neck: the blob's core (radius 2 px) sets
+/// R₀ below the error budget's 2.17 px, while the mask is thick enough for the first synthesis
+/// to be rendered at the error budget's radius when stage G ends before the cores are known.
+/// That rendering must be discarded. Repeated on two threads: which stage ends first varies.
+#[test]
+fn a_first_synthesis_rendered_at_another_radius_is_discarded() {
+    let mask = ndarray::Array2::from_shape_fn((160, 160), |(r, c)| {
+        let square = (40..100).contains(&r) && (40..100).contains(&c);
+        let neck = (100..103).contains(&r) && c == 70;
+        let blob = (103..106).contains(&r) && (69..72).contains(&c);
+        square || neck || blob
+    });
+    let o = neusoga_pipeline::observe::Observation::from_mask(mask, "square, neck and blob");
+    let seq = Pipeline::new(PipelineOptions::default())
+        .with_segmenter(Box::new(Sequential))
+        .run(&o)
+        .unwrap();
+    assert_eq!(seq.kernel.initial_radius, 2.0, "{}", seq.kernel.reason);
+    assert!(seq.kernel.radius_from_error.unwrap() > 2.1);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    for _ in 0..20 {
+        let early = pool.install(|| Pipeline::new(PipelineOptions::default()).run(&o).unwrap());
+        assert_eq!(early.kernel, seq.kernel);
+        assert_eq!(early.model_mask, seq.model_mask);
+        assert_eq!(early.model.to_json(), seq.model.to_json());
+    }
 }
 
 #[test]
