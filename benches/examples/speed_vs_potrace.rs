@@ -19,18 +19,23 @@
 //! Real masks as well, when the data folder is there (`../shared/data`, or the third argument):
 //! every ModelNet40 file of `modelnet40/` projected in the view xy at 1024² (the CLI's
 //! `--resolution 1024`), or with `VIEWS` = `all` in the views xy, xz, yz and (1,1,1) (the CLI's
-//! `--view all`), one case each, summarised together after the table.
+//! `--view all`), one case each, summarised together after the table. With a fifth argument
+//! `coco`, also every polygon annotation of `coco/COCO-MINI/instances_val2017.json` with an
+//! area of at least 20 000 px², its polygons scaled so that their bounding box spans 90 % of a
+//! 1024² canvas, centred, and rasterised ([`observe::rasterize_polygons`]): natural objects'
+//! outlines at the goal's size, summarised apart.
 //!
 //! Run: `cargo run --release -p neusoga-benches --example speed_vs_potrace [-- ROUNDS [K [DATA
-//! [VIEWS]]]]` (defaults 10 rounds, K = 9, DATA = `../shared/data`, VIEWS = `xy`; run from the
-//! workspace root or
-//! `benches/`). Needs the `potrace` binary on `PATH` (Debian: `apt-get install
+//! [VIEWS [coco]]]]]` (defaults 10 rounds, K = 9, DATA = `../shared/data`, VIEWS = `xy`; run
+//! from the workspace root or `benches/`). Needs the `potrace` binary on `PATH` (Debian: `apt-get install
 //! potrace`); without it the probe says so and exits. Not part of the tests: results go to
 //! `docs/performance.md`.
 
 use ndarray::Array2;
 use neusoga_benches::masks;
-use neusoga_pipeline::observe::{self, Observation, ObserveOptions, View};
+use neusoga_pipeline::observe::{
+    self, CocoFile, CocoSegmentation, Observation, ObserveOptions, View,
+};
 use neusoga_pipeline::{Pipeline, PipelineOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -101,9 +106,17 @@ fn pipeline_ms(p: &mut Pipeline, obs: &Observation, k: usize) -> Result<f64, Str
     Ok(median(times))
 }
 
+/// Where a mask comes from (each kind is summarised apart).
+#[derive(Clone, Copy, PartialEq)]
+enum Kind {
+    Synthetic,
+    ModelNet,
+    Coco,
+}
+
 struct Case {
     name: String,
-    real: bool,
+    kind: Kind,
     obs: Observation,
     pbm: PathBuf,
     ratios: Vec<f64>,
@@ -126,7 +139,16 @@ fn main() {
             .find(|p| p.is_dir())
             .unwrap_or_else(|| PathBuf::from("../shared/data"))
     });
-    let views = match args.next().as_deref() {
+    let views_arg = args.next();
+    let coco = match args.next().as_deref() {
+        None => false,
+        Some("coco") => true,
+        Some(other) => {
+            eprintln!("error: the fifth argument must be `coco`, not `{other}`");
+            std::process::exit(2);
+        }
+    };
+    let views = match views_arg.as_deref() {
         None | Some("xy") => vec![View::Xy],
         Some("all") => vec![
             View::Xy,
@@ -155,14 +177,14 @@ fn main() {
         std::process::exit(1);
     }
     let svg = dir.join("out.svg");
-    let mut inputs: Vec<(String, bool, Array2<bool>)> = [
+    let mut inputs: Vec<(String, Kind, Array2<bool>)> = [
         ("shared blob", masks::blob(1024, 1024, 1)),
         ("shared thin", masks::thin(1024, 1024, 1)),
         ("wavy blob", masks::wavy_blob(1024)),
         ("grid strokes", masks::grid_strokes(1024)),
     ]
     .into_iter()
-    .map(|(n, m)| (n.to_string(), false, m))
+    .map(|(n, m)| (n.to_string(), Kind::Synthetic, m))
     .collect();
     let real = modelnet_1024(&data, &views);
     if real.is_empty() {
@@ -173,8 +195,15 @@ fn main() {
     }
     inputs.extend(
         real.into_iter()
-            .map(|o| (format!("{} {}", o.source, o.view), true, o.mask)),
+            .map(|o| (format!("{} {}", o.source, o.view), Kind::ModelNet, o.mask)),
     );
+    if coco {
+        let masks = coco_1024(&data);
+        if masks.is_empty() {
+            println!("no COCO-MINI polygons under {}: skipped", data.display());
+        }
+        inputs.extend(masks.into_iter().map(|(n, m)| (n, Kind::Coco, m)));
+    }
     let mut p = Pipeline::new(PipelineOptions {
         metrics: false,
         field: false,
@@ -182,13 +211,13 @@ fn main() {
     });
     let mut cases = Vec::new();
     let result = (|| -> Result<(), String> {
-        for (i, (name, real, mask)) in inputs.into_iter().enumerate() {
+        for (i, (name, kind, mask)) in inputs.into_iter().enumerate() {
             let pbm = dir.join(format!("case{i}.pbm"));
             write_pbm(&mask, &pbm).map_err(|e| format!("cannot write {}: {e}", pbm.display()))?;
             cases.push(Case {
                 obs: Observation::from_mask(mask, name.clone()),
                 name,
-                real,
+                kind,
                 pbm,
                 ratios: Vec::new(),
                 ours: Vec::new(),
@@ -212,7 +241,7 @@ fn main() {
                 c.ratios.push(ours / pot);
                 c.ours.push(ours);
                 c.potrace.push(pot);
-                if c.real {
+                if c.kind != Kind::Synthetic {
                     real_line.push_str(&format!(" {:.2}", ours / pot));
                 } else {
                     line.push_str(&format!(
@@ -256,20 +285,76 @@ fn main() {
             c.ratios.len()
         );
     }
-    let real: Vec<&Case> = cases.iter().filter(|c| c.real).collect();
-    if !real.is_empty() {
+    for (kind, what) in [
+        (Kind::ModelNet, "ModelNet40 views at 1024²"),
+        (Kind::Coco, "COCO-MINI polygons scaled into 1024²"),
+    ] {
+        let real: Vec<&Case> = cases.iter().filter(|c| c.kind == kind).collect();
+        if real.is_empty() {
+            continue;
+        }
         let all: Vec<f64> = real.iter().flat_map(|c| c.ratios.iter().copied()).collect();
         let medians: Vec<f64> = real.iter().map(|c| median(c.ratios.clone())).collect();
         let worst = medians.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let met = all.iter().filter(|&&r| r <= 2.0).count();
         println!();
         println!(
-            "real masks ({} ModelNet40 views at 1024²): ratio median {:.2}×, largest per-mask median {worst:.2}×, {met} of {} rounds ≤ 2×",
+            "real masks ({} {what}): ratio median {:.2}×, largest per-mask median {worst:.2}×, {met} of {} rounds ≤ 2×",
             real.len(),
             median(all.clone()),
             all.len()
         );
     }
+}
+
+/// The polygon annotations of `data/coco/COCO-MINI/instances_val2017.json` with an area of at
+/// least 20 000 px², each scaled (aspect kept) so that its bounding box spans 90 % of a 1024²
+/// canvas, centred, and rasterised; none when the file is missing or unreadable (said so).
+fn coco_1024(data: &Path) -> Vec<(String, Array2<bool>)> {
+    const SIDE: f64 = 1024.0;
+    let path = data.join("coco/COCO-MINI/instances_val2017.json");
+    if !path.is_file() {
+        return Vec::new();
+    }
+    let file = match CocoFile::open(&path) {
+        Ok(f) => f,
+        Err(e) => {
+            println!("skipped {}: {e}", path.display());
+            return Vec::new();
+        }
+    };
+    let mut out = Vec::new();
+    for a in &file.annotations {
+        let CocoSegmentation::Polygons(polygons) = &a.segmentation else {
+            continue;
+        };
+        if a.area < 20_000.0 {
+            continue;
+        }
+        let (mut x0, mut y0) = (f64::INFINITY, f64::INFINITY);
+        let (mut x1, mut y1) = (f64::NEG_INFINITY, f64::NEG_INFINITY);
+        for xy in polygons.iter().flat_map(|p| p.chunks_exact(2)) {
+            (x0, x1) = (x0.min(xy[0]), x1.max(xy[0]));
+            (y0, y1) = (y0.min(xy[1]), y1.max(xy[1]));
+        }
+        let extent = (x1 - x0).max(y1 - y0);
+        if extent.is_nan() || extent <= 0.0 {
+            continue;
+        }
+        let s = 0.9 * SIDE / extent;
+        let (ox, oy) = (0.5 * (SIDE - s * (x1 - x0)), 0.5 * (SIDE - s * (y1 - y0)));
+        let scaled: Vec<Vec<f64>> = polygons
+            .iter()
+            .map(|p| {
+                p.chunks_exact(2)
+                    .flat_map(|xy| [(xy[0] - x0) * s + ox, (xy[1] - y0) * s + oy])
+                    .collect()
+            })
+            .collect();
+        let name = format!("COCO annotation {}", a.id);
+        out.push((name, observe::rasterize_polygons(&scaled, 1024, 1024)));
+    }
+    out
 }
 
 /// Every ModelNet40 file under `data/modelnet40/*/` in `views` at 1024² (sorted by path;
