@@ -448,10 +448,9 @@ fn simplify_rings(
     for (k, &ci) in kept.iter().enumerate() {
         ring_of[ci] = Some(k);
     }
-    let mut rings = Vec::with_capacity(curves.len());
-    let mut reports = Vec::with_capacity(curves.len());
-    let mut fused = Vec::with_capacity(curves.len());
-    for (k, (&ci, cu)) in kept.iter().zip(&curves).enumerate() {
+    // each ring's control polygon and report (its deviations are most of the cost), ring by
+    // ring in parallel, in ring order
+    let one = |(k, (&ci, cu)): (usize, (&usize, &Curve))| {
         let c = &contours[ci];
         let ring = cu.control();
         let source = match cu.level {
@@ -459,7 +458,7 @@ fn simplify_rings(
             1 => CurveSource::Fine,
             _ => CurveSource::Traced,
         };
-        reports.push(RingReport {
+        let report = RingReport {
             contour: ci,
             is_hole: c.is_hole,
             parent: c.parent.and_then(|p| ring_of[p]),
@@ -471,9 +470,27 @@ fn simplify_rings(
             source,
             area: crate::signed_area(&ring),
             contour_area: c.signed_area,
-        });
-        fused.push(cu.base().to_vec());
+        };
+        (ring, report, cu.base().to_vec())
+    };
+    #[cfg(feature = "parallel")]
+    let per_ring: Vec<_> = {
+        use rayon::prelude::*;
+        kept.par_iter()
+            .zip(curves.par_iter())
+            .enumerate()
+            .map(one)
+            .collect()
+    };
+    #[cfg(not(feature = "parallel"))]
+    let per_ring: Vec<_> = kept.iter().zip(&curves).enumerate().map(one).collect();
+    let mut rings = Vec::with_capacity(per_ring.len());
+    let mut reports = Vec::with_capacity(per_ring.len());
+    let mut fused = Vec::with_capacity(per_ring.len());
+    for (ring, report, base) in per_ring {
         rings.push(ring);
+        reports.push(report);
+        fused.push(base);
     }
     MaskGeometry {
         rings,
