@@ -1444,11 +1444,6 @@ impl<'a> TracedRegion<'a> {
     }
 }
 
-/// One synthesis of the Betti-check search: the model at `radius`, its field (not built when
-/// `{G ≥ 1/2}` comes by convolution), `{G ≥ 1/2}` on `grid`, the kernel, and whether the mask
-/// passes `check` ([`Check::passes`]). `traced`: the rings' region when they are traced
-/// contours (`grid` is then the pixel centres of its mask).
-#[allow(clippy::too_many_arguments)]
 /// Whether every component that `contours` bound (an outer ring less the holes directly in
 /// it) has an area of at least `r` times its perimeter, holes included: a strip of
 /// half-width `r` has about that ratio, and a disc of radius `2r`. A mask this thick has,
@@ -1510,6 +1505,10 @@ fn first_radius(
     }
 }
 
+/// One synthesis of the Betti-check search: the model at `radius`, its field (not built when
+/// `{G ≥ 1/2}` comes by convolution), `{G ≥ 1/2}` on `grid`, the kernel, and whether the mask
+/// passes `check` ([`Check::passes`]). `traced`: the rings' region when they are traced
+/// contours (`grid` is then the pixel centres of its mask).
 fn synthesise(
     options: &PipelineOptions,
     part_rings: &[Vec<Vec<Point2<f64>>>],
