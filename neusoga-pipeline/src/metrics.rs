@@ -99,6 +99,65 @@ fn far_boundary_in(
     reach: f64,
     bands: usize,
 ) -> Option<FarPixel> {
+    with_far(a, b, reach, |far| {
+        let (x, y, rows, cols) = (far.x, far.y, far.rows, far.cols);
+        // the rows in bands on rayon's workers; the first band (in order) with a far pixel
+        // decides
+        let band = |rows_range: std::ops::Range<usize>| -> Option<FarPixel> {
+            const CHUNK: usize = 64;
+            let (lo, hi) = (rows_range.start * cols, rows_range.end * cols);
+            let (xb, yb) = (&x[lo..hi], &y[lo..hi]);
+            for (k, (cx, cy)) in xb.chunks(CHUNK).zip(yb.chunks(CHUNK)).enumerate() {
+                // a branch-free fold, which vectorises (a slice comparison would call `memcmp`)
+                if !cx.iter().zip(cy).fold(false, |d, (u, v)| d | (u != v)) {
+                    continue;
+                }
+                for (j, (&u, &v)) in cx.iter().zip(cy).enumerate() {
+                    if u == v {
+                        continue;
+                    }
+                    if let Some(f) = far.around(lo + k * CHUNK + j) {
+                        return Some(f);
+                    }
+                }
+            }
+            None
+        };
+        use rayon::prelude::*;
+        let bands = bands.clamp(1, rows.max(1));
+        let per = rows.div_ceil(bands);
+        (0..bands)
+            .into_par_iter()
+            .map(|k| k * per..((k + 1) * per).min(rows))
+            .find_map_first(band)
+    })
+}
+
+/// [`far_boundary`] given the raster indices of the pixels where `a` and `b` differ, ascending
+/// (every one of them: from [`neusoga_topo::MaskDifference`]): the same answer without
+/// comparing the masks again.
+pub(crate) fn far_boundary_among(
+    a: ArrayView2<bool>,
+    b: ArrayView2<bool>,
+    reach: f64,
+    differing: &[usize],
+) -> Option<FarPixel> {
+    with_far(a, b, reach, |far| {
+        differing
+            .iter()
+            .filter(|&&i| i < far.x.len())
+            .find_map(|&i| far.around(i))
+    })
+}
+
+/// `f` applied to the search of [`far_boundary`] over `a` and `b` in standard layout; `None`
+/// when their shapes differ or `reach` is not finite.
+fn with_far(
+    a: ArrayView2<bool>,
+    b: ArrayView2<bool>,
+    reach: f64,
+    f: impl FnOnce(&Far<'_>) -> Option<FarPixel>,
+) -> Option<FarPixel> {
     if a.dim() != b.dim() || !reach.is_finite() {
         return None;
     }
@@ -107,7 +166,38 @@ fn far_boundary_in(
     let (Some(x), Some(y)) = (a.as_slice(), b.as_slice()) else {
         return None;
     };
-    let on_boundary = |m: &[bool], r: usize, c: usize| {
+    f(&Far::new(x, y, rows, cols, reach))
+}
+
+/// The search of [`far_boundary`] around one differing pixel, over two row-major masks.
+struct Far<'a> {
+    x: &'a [bool],
+    y: &'a [bool],
+    rows: usize,
+    cols: usize,
+    /// Offsets within the reach, nearest first (the usual answer is found at once).
+    offsets: Vec<(isize, isize)>,
+}
+
+impl<'a> Far<'a> {
+    fn new(x: &'a [bool], y: &'a [bool], rows: usize, cols: usize, reach: f64) -> Self {
+        let k = reach.max(0.0).floor() as isize;
+        let mut offsets: Vec<(isize, isize)> = (-k..=k)
+            .flat_map(|dr| (-k..=k).map(move |dc| (dr, dc)))
+            .filter(|&(dr, dc)| ((dr * dr + dc * dc) as f64) <= reach * reach)
+            .collect();
+        offsets.sort_by_key(|&(dr, dc)| dr * dr + dc * dc);
+        Far {
+            x,
+            y,
+            rows,
+            cols,
+            offsets,
+        }
+    }
+
+    fn on_boundary(&self, m: &[bool], r: usize, c: usize) -> bool {
+        let (rows, cols) = (self.rows, self.cols);
         let i = r * cols + c;
         m[i] && (r == 0
             || c == 0
@@ -117,74 +207,46 @@ fn far_boundary_in(
             || !m[i + cols]
             || !m[i - 1]
             || !m[i + 1])
-    };
-    // offsets within the reach, nearest first (the usual answer is found at once)
-    let k = reach.max(0.0).floor() as isize;
-    let mut offsets: Vec<(isize, isize)> = (-k..=k)
-        .flat_map(|dr| (-k..=k).map(move |dc| (dr, dc)))
-        .filter(|&(dr, dc)| ((dr * dr + dc * dc) as f64) <= reach * reach)
-        .collect();
-    offsets.sort_by_key(|&(dr, dc)| dr * dr + dc * dc);
-    let near = |m: &[bool], r: usize, c: usize| {
-        offsets.iter().any(|&(dr, dc)| {
+    }
+
+    fn near(&self, m: &[bool], r: usize, c: usize) -> bool {
+        self.offsets.iter().any(|&(dr, dc)| {
             let (rr, cc) = (r as isize + dr, c as isize + dc);
             rr >= 0
                 && cc >= 0
-                && (rr as usize) < rows
-                && (cc as usize) < cols
-                && on_boundary(m, rr as usize, cc as usize)
+                && (rr as usize) < self.rows
+                && (cc as usize) < self.cols
+                && self.on_boundary(m, rr as usize, cc as usize)
         })
-    };
-    // a boundary pixel of one mask whose 4-neighbourhood holds no difference is a boundary
-    // pixel of the other too: only the neighbourhoods of differences need a look
-    let far_at = |r: usize, c: usize| {
-        let in_first = on_boundary(x, r, c) && !near(y, r, c);
-        (in_first || (on_boundary(y, r, c) && !near(x, r, c))).then_some(FarPixel {
+    }
+
+    /// A boundary pixel of one mask whose 4-neighbourhood holds no difference is a boundary
+    /// pixel of the other too: only the neighbourhoods of differences need a look.
+    fn far_at(&self, r: usize, c: usize) -> Option<FarPixel> {
+        let (x, y) = (self.x, self.y);
+        let in_first = self.on_boundary(x, r, c) && !self.near(y, r, c);
+        (in_first || (self.on_boundary(y, r, c) && !self.near(x, r, c))).then_some(FarPixel {
             pixel: [r, c],
             in_first,
         })
-    };
-    // the rows in bands on rayon's workers; the first band (in order) with a far pixel decides
-    let band = |rows_range: std::ops::Range<usize>| -> Option<FarPixel> {
-        const CHUNK: usize = 64;
-        let (lo, hi) = (rows_range.start * cols, rows_range.end * cols);
-        let (xb, yb) = (&x[lo..hi], &y[lo..hi]);
-        for (k, (cx, cy)) in xb.chunks(CHUNK).zip(yb.chunks(CHUNK)).enumerate() {
-            // a branch-free fold, which vectorises (a slice comparison would call `memcmp`)
-            if !cx.iter().zip(cy).fold(false, |d, (u, v)| d | (u != v)) {
-                continue;
-            }
-            for (j, (&u, &v)) in cx.iter().zip(cy).enumerate() {
-                if u == v {
-                    continue;
-                }
-                let i = lo + k * CHUNK + j;
-                let (r, c) = (i / cols, i % cols);
-                let around = [
-                    Some((r, c)),
-                    r.checked_sub(1).map(|r| (r, c)),
-                    (r + 1 < rows).then_some((r + 1, c)),
-                    c.checked_sub(1).map(|c| (r, c)),
-                    (c + 1 < cols).then_some((r, c + 1)),
-                ];
-                if let Some(f) = around
-                    .into_iter()
-                    .flatten()
-                    .find_map(|(pr, pc)| far_at(pr, pc))
-                {
-                    return Some(f);
-                }
-            }
-        }
-        None
-    };
-    use rayon::prelude::*;
-    let bands = bands.clamp(1, rows.max(1));
-    let per = rows.div_ceil(bands);
-    (0..bands)
-        .into_par_iter()
-        .map(|k| k * per..((k + 1) * per).min(rows))
-        .find_map_first(band)
+    }
+
+    /// The far pixel among the differing pixel `i` and its 4-neighbours, in that order.
+    fn around(&self, i: usize) -> Option<FarPixel> {
+        let (rows, cols) = (self.rows, self.cols);
+        let (r, c) = (i / cols, i % cols);
+        let around = [
+            Some((r, c)),
+            r.checked_sub(1).map(|r| (r, c)),
+            (r + 1 < rows).then_some((r + 1, c)),
+            c.checked_sub(1).map(|c| (r, c)),
+            (c + 1 < cols).then_some((r, c + 1)),
+        ];
+        around
+            .into_iter()
+            .flatten()
+            .find_map(|(pr, pc)| self.far_at(pr, pc))
+    }
 }
 
 /// The pixels of a `rows × cols` mask whose centre `(c + ½, r + ½)` lies inside `rings`, by
@@ -738,6 +800,9 @@ mod tests {
             proptest::prop_assert_eq!(swapped.is_some(), got.is_some());
             let (at, bt) = (a.t().to_owned(), b.t().to_owned());
             proptest::prop_assert_eq!(far_boundary(at.t(), bt.t(), reach), got);
+            // given the differing pixels: the same pixel
+            let d = neusoga_topo::MaskDifference::new(a.view(), b.view(), usize::MAX).unwrap();
+            proptest::prop_assert_eq!(far_boundary_among(a.view(), b.view(), reach, d.differing()), got);
         }
     }
 

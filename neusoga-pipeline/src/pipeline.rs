@@ -56,7 +56,11 @@
 //!   some radius. The traced contours' search starts at the smallest void radius itself (when
 //!   that is below R₀): they keep a one-pixel hole up to R ≈ 1.1 and fill it beyond.
 //! * A synthesis whose `{G ≥ 1/2}` equals the observation passes without computing its Betti
-//!   numbers and boundaries (they are the observation's).
+//!   numbers and boundaries (they are the observation's). One that differs from it on at most
+//!   one pixel in 64 (usually a few hundred pixels along the boundary) is checked from those
+//!   pixels alone: the boundary check looks only around them, and when they can be flipped one
+//!   at a time, each a simple pixel ([`neusoga_topo::MaskDifference`]), its Betti numbers are
+//!   the observation's without a labelling; otherwise they are counted in full.
 //!
 //! When the rings are the traced contours of the observation (the identity segmentation's
 //! traced fallback: one part, every ring traced, none dropped), `{G ≥ 1/2}` is computed as a
@@ -1379,11 +1383,54 @@ impl Check<'_> {
     /// with the boundary check on, its boundary and the observation's lie within the reach of
     /// each other. A mask equal to the observation has the observation's Betti numbers and
     /// boundary, so only `observed == target` is left to check.
+    ///
+    /// A candidate usually differs from the observation on a few hundred pixels along the
+    /// boundary. Those are listed in one comparison ([`neusoga_topo::MaskDifference`]), the
+    /// boundary check looks only around them, and when they can be flipped one at a time, each
+    /// a simple pixel, the candidate has the observation's Betti numbers without a labelling.
+    /// Otherwise (or beyond [`DIFFERENCE_LIMIT`] of the pixels) both are computed in full.
     fn passes(&self, mask: &Array2<bool>) -> bool {
         let options = self.options;
         if same_mask(mask, &self.obs.mask) {
             return !options.betti_check || self.observed == self.target;
         }
+        let limit = mask.len() / DIFFERENCE_LIMIT;
+        if let Some(d) = neusoga_topo::MaskDifference::new(self.obs.mask.view(), mask.view(), limit)
+        {
+            let betti_ok = || {
+                !options.betti_check
+                    || if d.is_simple(self.conn) {
+                        self.observed == self.target
+                    } else {
+                        betti_numbers(mask.view(), self.conn) == self.target
+                    }
+            };
+            let boundary_ok = || {
+                boundary_reach(options).is_none_or(|reach| {
+                    let far = metrics::far_boundary_among(
+                        self.obs.mask.view(),
+                        mask.view(),
+                        reach,
+                        d.differing(),
+                    );
+                    far.is_none()
+                })
+            };
+            // concurrently when there is enough to do for both
+            let (betti_ok, boundary_ok) = if d.differing().len() >= CONCURRENT_CHECKS {
+                rayon::join(betti_ok, boundary_ok)
+            } else {
+                (betti_ok(), boundary_ok())
+            };
+            return betti_ok && boundary_ok;
+        }
+        self.passes_in_full(mask)
+    }
+
+    /// [`Check::passes`] by a labelling of `mask` and a comparison of the whole masks'
+    /// boundaries, concurrently.
+    fn passes_in_full(&self, mask: &Array2<bool>) -> bool {
+        let options = self.options;
         // the Betti numbers and the boundary check, concurrently
         let (betti_ok, boundary_ok) = rayon::join(
             || !options.betti_check || betti_numbers(mask.view(), self.conn) == self.target,
@@ -1396,6 +1443,14 @@ impl Check<'_> {
         betti_ok && boundary_ok
     }
 }
+
+/// A candidate `{G ≥ 1/2}` that differs from the observation on more than one pixel in this
+/// many is checked by a full labelling and a full comparison of the boundaries
+/// ([`Check::passes`]).
+const DIFFERENCE_LIMIT: usize = 64;
+
+/// From this many differing pixels on, [`Check::passes`] runs its two checks concurrently.
+const CONCURRENT_CHECKS: usize = 256;
 
 /// Whether the control polygons themselves, sampled at the pixel centres (the union over the
 /// parts of [`metrics::rings_mask`], the limit of `{G ≥ 1/2}` as R → 0), pass `check`.
@@ -1660,9 +1715,11 @@ fn lost_features(
 
 #[cfg(test)]
 mod tests {
-    use super::thick;
+    use super::{thick, Check, PipelineOptions};
+    use crate::observe::Observation;
     use ndarray::Array2;
     use neusoga_scalespace::{trace, TraceOptions};
+    use neusoga_topo::{betti_numbers, Connectivity};
 
     fn contours(mask: &Array2<bool>) -> Vec<neusoga_scalespace::Contour> {
         trace(mask.view(), &TraceOptions::default())
@@ -1698,5 +1755,106 @@ mod tests {
             }
         }
         assert!(!thick(&contours(&two), r));
+    }
+
+    /// The check of a candidate by its differences (simple flips, the boundary around them)
+    /// gives the answer of the full labelling and boundary comparison: candidates that move the
+    /// boundary, punch holes, fill them, join or add components, or grow a spike, with targets
+    /// that agree with the observation or not, for both connectivities.
+    #[test]
+    fn the_check_by_differences_agrees_with_the_full_check() {
+        let (rows, cols) = (175, 225);
+        let ring = |cr: f64, cc: f64, r0: f64, r1: f64| {
+            Array2::from_shape_fn((rows, cols), move |(r, c)| {
+                let d = ((r as f64 - cr).powi(2) + (c as f64 - cc).powi(2)).sqrt();
+                d >= r0 && d <= r1
+            })
+        };
+        let or = |a: &Array2<bool>, b: &Array2<bool>| {
+            Array2::from_shape_fn((rows, cols), |i| a[i] || b[i])
+        };
+        let obs_mask = or(&ring(88.0, 75.0, 15.0, 50.0), &ring(75.0, 180.0, 0.0, 22.0));
+        let mut candidates = vec![
+            obs_mask.clone(),
+            // the boundary moved by a pixel or two
+            or(&ring(88.0, 75.0, 14.0, 51.5), &ring(75.0, 180.0, 0.0, 21.0)),
+            or(&ring(88.3, 74.6, 16.0, 49.0), &ring(75.0, 180.0, 0.0, 23.0)),
+            // the hole filled, the second component gone, the two joined
+            or(&ring(88.0, 75.0, 0.0, 50.0), &ring(75.0, 180.0, 0.0, 22.0)),
+            ring(88.0, 75.0, 15.0, 50.0),
+            or(&ring(88.0, 75.0, 15.0, 50.0), &ring(75.0, 160.0, 0.0, 36.0)),
+        ];
+        // a hole punched, a speck added, a one-pixel spike of 8 px, a long slit
+        let mut punched = obs_mask.clone();
+        punched[[88, 40]] = false;
+        candidates.push(punched);
+        let mut speck = obs_mask.clone();
+        speck[[3, 3]] = true;
+        candidates.push(speck);
+        let mut spike = obs_mask.clone();
+        for c in 125..133 {
+            spike[[88, c]] = true;
+        }
+        candidates.push(spike);
+        let mut slit = obs_mask.clone();
+        for r in 40..80 {
+            slit[[r, 75]] = false;
+        }
+        candidates.push(slit);
+        // noise along the boundary, sparse and dense
+        for (seed, every) in [(7u64, 5u64), (11, 2), (13, 1)] {
+            let mut st = seed;
+            let mut m = obs_mask.clone();
+            for r in 1..rows - 1 {
+                for c in 1..cols - 1 {
+                    st = st
+                        .wrapping_mul(6364136223846793005)
+                        .wrapping_add(1442695040888963407);
+                    let edge = obs_mask[[r - 1, c]] != obs_mask[[r + 1, c]]
+                        || obs_mask[[r, c - 1]] != obs_mask[[r, c + 1]];
+                    if edge && (st >> 33) % every == 0 {
+                        m[[r, c]] = !m[[r, c]];
+                    }
+                }
+            }
+            candidates.push(m);
+        }
+        let obs = Observation::from_mask(obs_mask.clone(), "rings");
+        let options = PipelineOptions::default();
+        // the paths taken: beyond the limit, a simple deformation, flips that are not simple
+        let limit = obs_mask.len() / super::DIFFERENCE_LIMIT;
+        let mut paths = [0usize; 3];
+        for m in &candidates[1..] {
+            paths[match neusoga_topo::MaskDifference::new(obs_mask.view(), m.view(), limit) {
+                None => 0,
+                Some(d) if d.is_simple(Connectivity::Eight) => 1,
+                Some(_) => 2,
+            }] += 1;
+        }
+        assert!(paths.iter().all(|&n| n > 0), "{paths:?}");
+        let mut verdicts = [0usize; 2];
+        for conn in [Connectivity::Eight, Connectivity::Four] {
+            let observed = betti_numbers(obs_mask.view(), conn);
+            for target in [observed, neusoga_topo::Betti { b0: 1, b1: 1 }] {
+                let check = Check {
+                    options: &options,
+                    obs: &obs,
+                    observed,
+                    target,
+                    conn,
+                };
+                for (k, m) in candidates.iter().enumerate() {
+                    let fast = check.passes(m);
+                    assert_eq!(
+                        fast,
+                        check.passes_in_full(m),
+                        "candidate {k}, {conn:?}, {target:?}"
+                    );
+                    verdicts[usize::from(fast)] += 1;
+                }
+            }
+        }
+        // both verdicts occur
+        assert!(verdicts[0] > 0 && verdicts[1] > 0, "{verdicts:?}");
     }
 }

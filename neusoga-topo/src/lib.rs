@@ -1,6 +1,8 @@
 //! Topological abstraction of binary masks (stage T of NeuSOGA): connected components, holes,
 //! Betti numbers and Euler number, structural cores (centres of maximal inscribed discs), void
-//! nodes (deepest points of holes) and, optionally, the medial axis as a pixel set and a graph.
+//! nodes (deepest points of holes), optionally the medial axis as a pixel set and a graph, and
+//! simple deformations ([`MaskDifference`]: whether a nearly equal mask has the same topology,
+//! from its differing pixels alone).
 //!
 //! # Conventions
 //!
@@ -50,6 +52,7 @@
 mod cores;
 mod label;
 mod medial;
+mod simple;
 mod voids;
 
 use ndarray::ArrayView2;
@@ -61,6 +64,7 @@ pub use label::{
     betti_numbers, euler_number, label, Betti, BoundingBox, Component, Hole, Labelling, RunLabels,
 };
 pub use medial::{medial_axis, MedialAxis, MedialEdge, MedialNode, MedialNodeKind, MedialOptions};
+pub use simple::{is_simple, MaskDifference};
 pub use voids::Void;
 
 /// Foreground connectivity; the background uses the dual one.
