@@ -60,7 +60,8 @@
 //!   one pixel in 64 (usually a few hundred pixels along the boundary) is checked from those
 //!   pixels alone: the boundary check looks only around them, and when they can be flipped one
 //!   at a time, each a simple pixel ([`neusoga_topo::MaskDifference`]), its Betti numbers are
-//!   the observation's without a labelling; otherwise they are counted in full.
+//!   the observation's without a labelling; otherwise its Euler number, from the same pixels,
+//!   may already rule it out, and only then are its Betti numbers counted in full.
 //!
 //! When the rings are the traced contours of the observation (the identity segmentation's
 //! traced fallback: one part, every ring traced, none dropped), `{G ≥ 1/2}` is computed as a
@@ -1388,7 +1389,9 @@ impl Check<'_> {
     /// boundary. Those are listed in one comparison ([`neusoga_topo::MaskDifference`]), the
     /// boundary check looks only around them, and when they can be flipped one at a time, each
     /// a simple pixel, the candidate has the observation's Betti numbers without a labelling.
-    /// Otherwise (or beyond [`DIFFERENCE_LIMIT`] of the pixels) both are computed in full.
+    /// Otherwise its Euler number, also from those pixels, may already differ from the
+    /// target's (a filled or an opened hole); only if it does not is the candidate labelled.
+    /// Beyond [`DIFFERENCE_LIMIT`] of the pixels both checks are made in full.
     fn passes(&self, mask: &Array2<bool>) -> bool {
         let options = self.options;
         if same_mask(mask, &self.obs.mask) {
@@ -1401,6 +1404,10 @@ impl Check<'_> {
                 !options.betti_check
                     || if d.is_simple(self.conn) {
                         self.observed == self.target
+                    } else if self.observed.euler() + d.euler_change(self.conn)
+                        != self.target.euler()
+                    {
+                        false // the Euler number b0 − b1 already differs from the target's
                     } else {
                         betti_numbers(mask.view(), self.conn) == self.target
                     }
@@ -1788,9 +1795,17 @@ mod tests {
         let mut punched = obs_mask.clone();
         punched[[88, 40]] = false;
         candidates.push(punched);
+        // and one two pixels inside the boundary (within the boundary check's reach)
+        let mut pinhole = obs_mask.clone();
+        pinhole[[88, 28]] = false;
+        candidates.push(pinhole);
         let mut speck = obs_mask.clone();
         speck[[3, 3]] = true;
-        candidates.push(speck);
+        candidates.push(speck.clone());
+        // a speck added and the hole filled: the Euler number is kept, not the Betti numbers
+        let mut both = or(&ring(88.0, 75.0, 0.0, 50.0), &ring(75.0, 180.0, 0.0, 22.0));
+        both[[3, 3]] = true;
+        candidates.push(both);
         let mut spike = obs_mask.clone();
         for c in 125..133 {
             spike[[88, c]] = true;
@@ -1822,13 +1837,15 @@ mod tests {
         let obs = Observation::from_mask(obs_mask.clone(), "rings");
         let options = PipelineOptions::default();
         // the paths taken: beyond the limit, a simple deformation, flips that are not simple
+        // with a change of the Euler number, and without one
         let limit = obs_mask.len() / super::DIFFERENCE_LIMIT;
-        let mut paths = [0usize; 3];
+        let mut paths = [0usize; 4];
         for m in &candidates[1..] {
             paths[match neusoga_topo::MaskDifference::new(obs_mask.view(), m.view(), limit) {
                 None => 0,
                 Some(d) if d.is_simple(Connectivity::Eight) => 1,
-                Some(_) => 2,
+                Some(d) if d.euler_change(Connectivity::Eight) != 0 => 2,
+                Some(_) => 3,
             }] += 1;
         }
         assert!(paths.iter().all(|&n| n > 0), "{paths:?}");

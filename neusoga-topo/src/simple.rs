@@ -196,6 +196,80 @@ impl<'a> MaskDifference<'a> {
         &self.differing
     }
 
+    /// `χ(after) − χ(before)`: the change of the Euler number (components − holes) under
+    /// `conn`, from the 2×2 windows (Gray's bit quads, as [`crate::euler_number`] counts them,
+    /// the image padded with background) that hold a differing pixel. Where the flips are not
+    /// simple, a change says that the Betti numbers differ; no change says nothing.
+    ///
+    /// ```
+    /// use ndarray::Array2;
+    /// use neusoga_topo::{euler_number, Connectivity, MaskDifference};
+    /// let a = Array2::from_shape_fn((9, 9), |(r, c)| (1..8).contains(&r) && (1..8).contains(&c));
+    /// let mut b = a.clone();
+    /// b[[4, 4]] = false; // a hole
+    /// b[[0, 0]] = true; // a second component, touching the first at a corner
+    /// let d = MaskDifference::new(a.view(), b.view(), 10).unwrap();
+    /// for conn in [Connectivity::Eight, Connectivity::Four] {
+    ///     assert_eq!(
+    ///         d.euler_change(conn),
+    ///         euler_number(b.view(), conn) - euler_number(a.view(), conn)
+    ///     );
+    /// }
+    /// assert_eq!(d.euler_change(Connectivity::Eight), -1); // one hole more
+    /// assert_eq!(d.euler_change(Connectivity::Four), 0); // and one component more
+    /// ```
+    pub fn euler_change(&self, conn: Connectivity) -> i64 {
+        let (rows, cols) = self.before.dim();
+        let Some(x) = self.before.as_slice() else {
+            return 0;
+        };
+        if self.differing.is_empty() {
+            return 0;
+        }
+        let rows_of = RowIndex::new(&self.differing, rows, cols);
+        // the windows holding a differing pixel, by the padded position of their top left
+        // pixel (row and column −1 ..= rows − 1, cols − 1, shifted by one)
+        let pc = cols + 1;
+        let mut windows: Vec<usize> = Vec::with_capacity(4 * self.differing.len());
+        for &i in &self.differing {
+            let (r, c) = (i / cols, i % cols);
+            for wr in r..=r + 1 {
+                for wc in c..=c + 1 {
+                    windows.push(wr * pc + wc);
+                }
+            }
+        }
+        windows.sort_unstable();
+        windows.dedup();
+        let get = |r: isize, c: isize, after: bool| -> bool {
+            if r < 0 || c < 0 || r as usize >= rows || c as usize >= cols {
+                return false;
+            }
+            let j = r as usize * cols + c as usize;
+            x[j] ^ (after && rows_of.find(j).is_some())
+        };
+        // 4 χ of one window: n1 − n3 ∓ 2 nD
+        let quad = |wr: isize, wc: isize, after: bool| -> i64 {
+            let (a, b) = (get(wr, wc, after), get(wr, wc + 1, after));
+            let (d, e) = (get(wr + 1, wc, after), get(wr + 1, wc + 1, after));
+            match a as u8 + b as u8 + d as u8 + e as u8 {
+                1 => 1,
+                3 => -1,
+                2 if a == e => match conn {
+                    Connectivity::Eight => -2,
+                    Connectivity::Four => 2,
+                },
+                _ => 0,
+            }
+        };
+        let mut change = 0;
+        for w in windows {
+            let (wr, wc) = ((w / pc) as isize - 1, (w % pc) as isize - 1);
+            change += quad(wr, wc, true) - quad(wr, wc, false);
+        }
+        change / 4
+    }
+
     /// Whether the second mask is reached from the first by flipping the differing pixels one
     /// at a time, each simple under `conn` when flipped. Flips are tried in raster order, in
     /// passes, until every pixel is flipped or a pass flips none (at most 32 passes). `false`
@@ -207,6 +281,38 @@ impl<'a> MaskDifference<'a> {
             Some(x) => flips_are_simple(x, rows, cols, &self.differing, conn),
             None => false,
         }
+    }
+}
+
+/// The differing pixels of each row: `differing[start[r]..start[r + 1]]`.
+struct RowIndex<'a> {
+    differing: &'a [usize],
+    start: Vec<usize>,
+    cols: usize,
+}
+
+impl<'a> RowIndex<'a> {
+    fn new(differing: &'a [usize], rows: usize, cols: usize) -> Self {
+        let mut start = vec![0usize; rows + 1];
+        for &i in differing {
+            start[i / cols + 1] += 1;
+        }
+        for r in 0..rows {
+            start[r + 1] += start[r];
+        }
+        RowIndex {
+            differing,
+            start,
+            cols,
+        }
+    }
+
+    /// The position in `differing` of pixel `j`, if it differs.
+    fn find(&self, j: usize) -> Option<usize> {
+        let r = j / self.cols;
+        let (lo, hi) = (self.start[r], self.start[r + 1]);
+        let at = lo + self.differing[lo..hi].partition_point(|&q| q < j);
+        (at < hi && self.differing[at] == j).then_some(at)
     }
 }
 
@@ -229,14 +335,7 @@ fn flips_are_simple(
     if n >= NONE as usize {
         return false;
     }
-    // the differing pixels of each row: `differing[row_start[r]..row_start[r + 1]]`
-    let mut row_start = vec![0usize; rows + 1];
-    for &i in differing {
-        row_start[i / cols + 1] += 1;
-    }
-    for r in 0..rows {
-        row_start[r + 1] += row_start[r];
-    }
+    let rows_of = RowIndex::new(differing, rows, cols);
     // per differing pixel: its neighbours' values in the first mask as a code, and the index
     // (into `differing`) of each neighbour that differs too
     let mut codes = vec![0u8; n];
@@ -252,10 +351,8 @@ fn flips_are_simple(
             if x[j] {
                 codes[k] |= 1 << bit;
             }
-            let here = &differing[row_start[rr as usize]..row_start[rr as usize + 1]];
-            let at = here.partition_point(|&q| q < j);
-            if here.get(at) == Some(&j) {
-                links[k][bit] = (row_start[rr as usize] + at) as u32;
+            if let Some(at) = rows_of.find(j) {
+                links[k][bit] = at as u32;
             }
         }
     }
@@ -403,6 +500,10 @@ mod tests {
             let expected: Vec<usize> = a.iter().zip(b.iter()).enumerate()
                 .filter(|(_, (u, v))| u != v).map(|(i, _)| i).collect();
             prop_assert_eq!(d.differing(), &expected[..]);
+            prop_assert_eq!(
+                d.euler_change(conn),
+                crate::euler_number(b.view(), conn) - crate::euler_number(a.view(), conn)
+            );
             if d.is_simple(conn) {
                 prop_assert_eq!(betti_numbers(a.view(), conn), betti_numbers(b.view(), conn));
             }
