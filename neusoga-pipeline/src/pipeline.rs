@@ -1401,16 +1401,17 @@ impl Check<'_> {
         if let Some(d) = neusoga_topo::MaskDifference::new(self.obs.mask.view(), mask.view(), limit)
         {
             let betti_ok = || {
-                !options.betti_check
-                    || if d.is_simple(self.conn) {
-                        self.observed == self.target
-                    } else if self.observed.euler() + d.euler_change(self.conn)
-                        != self.target.euler()
-                    {
-                        false // the Euler number b0 − b1 already differs from the target's
-                    } else {
-                        betti_numbers(mask.view(), self.conn) == self.target
-                    }
+                if !options.betti_check {
+                    return true;
+                }
+                let f = d.deformation(self.conn);
+                if f.simple {
+                    self.observed == self.target
+                } else if self.observed.euler() + f.euler_change != self.target.euler() {
+                    false // the Euler number b0 − b1 already differs from the target's
+                } else {
+                    betti_numbers(mask.view(), self.conn) == self.target
+                }
             };
             let boundary_ok = || {
                 boundary_reach(options).is_none_or(|reach| {
@@ -1802,9 +1803,9 @@ mod tests {
         let mut speck = obs_mask.clone();
         speck[[3, 3]] = true;
         candidates.push(speck.clone());
-        // a speck added and the hole filled: the Euler number is kept, not the Betti numbers
-        let mut both = or(&ring(88.0, 75.0, 0.0, 50.0), &ring(75.0, 180.0, 0.0, 22.0));
-        both[[3, 3]] = true;
+        // a speck added and a pinhole punched: the Euler number is kept, not the Betti numbers
+        let mut both = speck.clone();
+        both[[88, 28]] = false;
         candidates.push(both);
         let mut spike = obs_mask.clone();
         for c in 125..133 {
@@ -1843,8 +1844,8 @@ mod tests {
         for m in &candidates[1..] {
             paths[match neusoga_topo::MaskDifference::new(obs_mask.view(), m.view(), limit) {
                 None => 0,
-                Some(d) if d.is_simple(Connectivity::Eight) => 1,
-                Some(d) if d.euler_change(Connectivity::Eight) != 0 => 2,
+                Some(d) if d.deformation(Connectivity::Eight).simple => 1,
+                Some(d) if d.deformation(Connectivity::Eight).euler_change != 0 => 2,
                 Some(_) => 3,
             }] += 1;
         }

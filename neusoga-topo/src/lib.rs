@@ -64,7 +64,7 @@ pub use label::{
     betti_numbers, euler_number, label, Betti, BoundingBox, Component, Hole, Labelling, RunLabels,
 };
 pub use medial::{medial_axis, MedialAxis, MedialEdge, MedialNode, MedialNodeKind, MedialOptions};
-pub use simple::{is_simple, MaskDifference};
+pub use simple::{is_simple, Deformation, MaskDifference};
 pub use voids::Void;
 
 /// Foreground connectivity; the background uses the dual one.

@@ -8,7 +8,7 @@
 //! is simple depends only on its eight neighbours, so a sequence of simple flips is checked
 //! locally, and it keeps the Betti numbers: a mask that differs from another on a few pixels
 //! has the other's Betti numbers whenever those pixels can be flipped one at a time, each
-//! simple when it is flipped ([`MaskDifference::is_simple`]). That answers "same Betti numbers?" in time proportional to the
+//! simple when it is flipped ([`MaskDifference::deformation`]). That answers "same Betti numbers?" in time proportional to the
 //! differences instead of a scan of the whole mask.
 
 use crate::Connectivity;
@@ -124,13 +124,13 @@ pub fn is_simple(code: u8, conn: Connectivity) -> bool {
 /// let (small, large) = (square(4, 8), square(2, 8));
 /// let d = MaskDifference::new(small.view(), large.view(), 100).unwrap();
 /// assert_eq!(d.differing().len(), 16);
-/// assert!(d.is_simple(Connectivity::Eight));
+/// assert!(d.deformation(Connectivity::Eight).simple);
 /// // a hole punched into it: not a simple deformation
 /// let mut holed = large.clone();
 /// holed[[5, 5]] = false;
 /// let d = MaskDifference::new(large.view(), holed.view(), 100).unwrap();
 /// assert_eq!(d.differing(), &[5 * 12 + 5]);
-/// assert!(!d.is_simple(Connectivity::Eight));
+/// assert!(!d.deformation(Connectivity::Eight).simple);
 /// assert_eq!(betti_numbers(holed.view(), Connectivity::Eight).b1, 1);
 /// ```
 #[derive(Debug, Clone)]
@@ -196,10 +196,12 @@ impl<'a> MaskDifference<'a> {
         &self.differing
     }
 
-    /// `χ(after) − χ(before)`: the change of the Euler number (components − holes) under
-    /// `conn`, from the 2×2 windows (Gray's bit quads, as [`crate::euler_number`] counts them,
-    /// the image padded with background) that hold a differing pixel. Where the flips are not
-    /// simple, a change says that the Betti numbers differ; no change says nothing.
+    /// What flipping the differing pixels does under `conn`: whether the second mask is
+    /// reached from the first by flipping them one at a time, each simple when flipped, and
+    /// the change of the Euler number. Flips are tried in raster order, and a pixel that is
+    /// not simple is tried again whenever one of its neighbours is flipped, until no pixel
+    /// waiting is simple; the pixels left are then flipped anyway, in raster order, for the
+    /// Euler number. Cost: at most nine tests of a few lookups per differing pixel.
     ///
     /// ```
     /// use ndarray::Array2;
@@ -210,185 +212,203 @@ impl<'a> MaskDifference<'a> {
     /// b[[0, 0]] = true; // a second component, touching the first at a corner
     /// let d = MaskDifference::new(a.view(), b.view(), 10).unwrap();
     /// for conn in [Connectivity::Eight, Connectivity::Four] {
-    ///     assert_eq!(
-    ///         d.euler_change(conn),
-    ///         euler_number(b.view(), conn) - euler_number(a.view(), conn)
-    ///     );
+    ///     let f = d.deformation(conn);
+    ///     assert!(!f.simple);
+    ///     assert_eq!(f.euler_change, euler_number(b.view(), conn) - euler_number(a.view(), conn));
     /// }
-    /// assert_eq!(d.euler_change(Connectivity::Eight), -1); // one hole more
-    /// assert_eq!(d.euler_change(Connectivity::Four), 0); // and one component more
+    /// assert_eq!(d.deformation(Connectivity::Eight).euler_change, -1); // one hole more
+    /// assert_eq!(d.deformation(Connectivity::Four).euler_change, 0); // and one component more
     /// ```
-    pub fn euler_change(&self, conn: Connectivity) -> i64 {
-        let (rows, cols) = self.before.dim();
-        let Some(x) = self.before.as_slice() else {
-            return 0;
-        };
-        if self.differing.is_empty() {
-            return 0;
-        }
-        let rows_of = RowIndex::new(&self.differing, rows, cols);
-        // the windows holding a differing pixel, by the padded position of their top left
-        // pixel (row and column −1 ..= rows − 1, cols − 1, shifted by one)
-        let pc = cols + 1;
-        let mut windows: Vec<usize> = Vec::with_capacity(4 * self.differing.len());
-        for &i in &self.differing {
-            let (r, c) = (i / cols, i % cols);
-            for wr in r..=r + 1 {
-                for wc in c..=c + 1 {
-                    windows.push(wr * pc + wc);
-                }
-            }
-        }
-        windows.sort_unstable();
-        windows.dedup();
-        let get = |r: isize, c: isize, after: bool| -> bool {
-            if r < 0 || c < 0 || r as usize >= rows || c as usize >= cols {
-                return false;
-            }
-            let j = r as usize * cols + c as usize;
-            x[j] ^ (after && rows_of.find(j).is_some())
-        };
-        // 4 χ of one window: n1 − n3 ∓ 2 nD
-        let quad = |wr: isize, wc: isize, after: bool| -> i64 {
-            let (a, b) = (get(wr, wc, after), get(wr, wc + 1, after));
-            let (d, e) = (get(wr + 1, wc, after), get(wr + 1, wc + 1, after));
-            match a as u8 + b as u8 + d as u8 + e as u8 {
-                1 => 1,
-                3 => -1,
-                2 if a == e => match conn {
-                    Connectivity::Eight => -2,
-                    Connectivity::Four => 2,
-                },
-                _ => 0,
-            }
-        };
-        let mut change = 0;
-        for w in windows {
-            let (wr, wc) = ((w / pc) as isize - 1, (w % pc) as isize - 1);
-            change += quad(wr, wc, true) - quad(wr, wc, false);
-        }
-        change / 4
-    }
-
-    /// Whether the second mask is reached from the first by flipping the differing pixels one
-    /// at a time, each simple under `conn` when flipped. Flips are tried in raster order, in
-    /// passes, until every pixel is flipped or a pass flips none (at most 32 passes). `false`
-    /// says only that no such order was found: the Betti numbers may still agree. Cost: a few
-    /// lookups per differing pixel and pass.
-    pub fn is_simple(&self, conn: Connectivity) -> bool {
+    pub fn deformation(&self, conn: Connectivity) -> Deformation {
         let (rows, cols) = self.before.dim();
         match self.before.as_slice() {
-            Some(x) => flips_are_simple(x, rows, cols, &self.differing, conn),
-            None => false,
+            Some(x) => flip(x, rows, cols, &self.differing, conn),
+            None => Deformation {
+                simple: false,
+                euler_change: 0,
+            },
         }
     }
 }
 
-/// The differing pixels of each row: `differing[start[r]..start[r + 1]]`.
-struct RowIndex<'a> {
-    differing: &'a [usize],
-    start: Vec<usize>,
-    cols: usize,
+/// What flipping the differing pixels of a [`MaskDifference`] does
+/// ([`MaskDifference::deformation`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Deformation {
+    /// Whether the second mask is reached from the first by flipping the differing pixels one
+    /// at a time, each simple when flipped: then both masks have the same Betti numbers.
+    /// `false` says only that no such order was found: the Betti numbers may still agree.
+    pub simple: bool,
+    /// `χ(after) − χ(before)`: the change of the Euler number `b0 − b1` (as
+    /// [`crate::euler_number`] counts it, Gray's bit quads with the image padded with
+    /// background). A change says that the Betti numbers differ; none says nothing.
+    pub euler_change: i64,
 }
 
-impl<'a> RowIndex<'a> {
-    fn new(differing: &'a [usize], rows: usize, cols: usize) -> Self {
-        let mut start = vec![0usize; rows + 1];
-        for &i in differing {
-            start[i / cols + 1] += 1;
-        }
-        for r in 0..rows {
-            start[r + 1] += start[r];
-        }
-        RowIndex {
-            differing,
-            start,
-            cols,
-        }
-    }
-
-    /// The position in `differing` of pixel `j`, if it differs.
-    fn find(&self, j: usize) -> Option<usize> {
-        let r = j / self.cols;
-        let (lo, hi) = (self.start[r], self.start[r + 1]);
-        let at = lo + self.differing[lo..hi].partition_point(|&q| q < j);
-        (at < hi && self.differing[at] == j).then_some(at)
-    }
-}
-
-/// No differing pixel (in [`flips_are_simple`]'s neighbour lists).
+/// No differing pixel (in [`flip`]'s neighbour lists).
 const NONE: u32 = u32::MAX;
 
-/// Whether the pixels `differing` (ascending raster indices) of the row-major `rows × cols`
-/// mask `x` can be flipped one at a time, each simple when flipped.
-fn flips_are_simple(
+/// `4·(χ with the centre set − χ with it clear)` for each neighbourhood code, per connectivity
+/// (`[Four, Eight]`): the change of Gray's quad sum `n1 − n3 ∓ 2·nD` over the four 2×2 windows
+/// holding the centre.
+fn euler_table() -> &'static [[i8; 256]; 2] {
+    static TABLE: OnceLock<[[i8; 256]; 2]> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        let mut t = [[0i8; 256]; 2];
+        for (k, diagonal) in [2i8, -2].into_iter().enumerate() {
+            for code in 0..=255u8 {
+                let at = |dr: isize, dc: isize, centre: bool| -> bool {
+                    if (dr, dc) == (0, 0) {
+                        return centre;
+                    }
+                    let bit = NEIGHBOURS.iter().position(|&n| n == (dr, dc)).unwrap_or(0);
+                    (code >> bit) & 1 == 1
+                };
+                let quad = |wr: isize, wc: isize, centre: bool| -> i8 {
+                    let (a, b) = (at(wr, wc, centre), at(wr, wc + 1, centre));
+                    let (d, e) = (at(wr + 1, wc, centre), at(wr + 1, wc + 1, centre));
+                    match a as u8 + b as u8 + d as u8 + e as u8 {
+                        1 => 1,
+                        3 => -1,
+                        2 if a == e => diagonal,
+                        _ => 0,
+                    }
+                };
+                let mut change = 0;
+                for (wr, wc) in [(-1, -1), (-1, 0), (0, -1), (0, 0)] {
+                    change += quad(wr, wc, true) - quad(wr, wc, false);
+                }
+                t[k][code as usize] = change;
+            }
+        }
+        t
+    })
+}
+
+/// [`MaskDifference::deformation`] of the pixels `differing` (ascending raster indices) of the
+/// row-major `rows × cols` mask `x`.
+fn flip(
     x: &[bool],
     rows: usize,
     cols: usize,
     differing: &[usize],
     conn: Connectivity,
-) -> bool {
+) -> Deformation {
     let n = differing.len();
-    if n == 0 {
-        return true;
+    if n == 0 || n >= NONE as usize {
+        return Deformation {
+            simple: n == 0,
+            euler_change: 0,
+        };
     }
-    if n >= NONE as usize {
-        return false;
+    // the differing pixels of each row: `differing[start[r]..start[r + 1]]`
+    let mut start = vec![0usize; rows + 1];
+    for &i in differing {
+        start[i / cols + 1] += 1;
     }
-    let rows_of = RowIndex::new(differing, rows, cols);
+    for r in 0..rows {
+        start[r + 1] += start[r];
+    }
     // per differing pixel: its neighbours' values in the first mask as a code, and the index
-    // (into `differing`) of each neighbour that differs too
+    // (into `differing`) of each neighbour that differs too, found by walking the rows above,
+    // at and below it alongside (both in column order)
     let mut codes = vec![0u8; n];
     let mut links = vec![[NONE; 8]; n];
-    for (k, &i) in differing.iter().enumerate() {
-        let (r, c) = (i / cols, i % cols);
-        for (bit, &(dr, dc)) in NEIGHBOURS.iter().enumerate() {
-            let (rr, cc) = (r as isize + dr, c as isize + dc);
-            if rr < 0 || cc < 0 || rr as usize >= rows || cc as usize >= cols {
-                continue; // outside: background
-            }
-            let j = rr as usize * cols + cc as usize;
-            if x[j] {
-                codes[k] |= 1 << bit;
-            }
-            if let Some(at) = rows_of.find(j) {
-                links[k][bit] = at as u32;
-            }
+    for r in 0..rows {
+        let here = start[r]..start[r + 1];
+        if here.is_empty() {
+            continue;
         }
-    }
-    let table = simple_table();
-    let table = match conn {
-        Connectivity::Four => &table[0],
-        Connectivity::Eight => &table[1],
-    };
-    let mut flipped = vec![false; n];
-    let mut pending: Vec<usize> = (0..n).collect();
-    for _ in 0..32 {
-        let mut kept = 0;
-        for j in 0..pending.len() {
-            let k = pending[j];
-            let mut code = codes[k];
-            for (bit, &l) in links[k].iter().enumerate() {
-                if l != NONE && flipped[l as usize] {
-                    code ^= 1 << bit;
+        for (dr, bits) in [
+            (-1isize, [0usize, 1, 2]),
+            (0, [3, NONE as usize, 4]),
+            (1, [5, 6, 7]),
+        ] {
+            let rr = r as isize + dr;
+            if rr < 0 || rr as usize >= rows {
+                continue; // outside: background, and nothing differs
+            }
+            let rr = rr as usize;
+            let (other, base) = (&differing[start[rr]..start[rr + 1]], rr * cols);
+            let mut at = 0;
+            for k in here.clone() {
+                let c = differing[k] % cols;
+                while at < other.len() && other[at] + 1 < base + c {
+                    at += 1;
+                }
+                for (dc, &bit) in bits.iter().enumerate() {
+                    if bit == NONE as usize || c + dc == 0 || c + dc > cols {
+                        continue;
+                    }
+                    let j = base + c + dc - 1;
+                    if x[j] {
+                        codes[k] |= 1 << bit;
+                    }
+                    if let Some(q) = other[at..].iter().take(3).position(|&q| q == j) {
+                        links[k][bit] = (start[rr] + at + q) as u32;
+                    }
                 }
             }
-            if table[code as usize] {
-                flipped[k] = true;
-            } else {
-                pending[kept] = k;
-                kept += 1;
+        }
+    }
+    let simple = simple_table();
+    let (simple, euler) = match conn {
+        Connectivity::Four => (&simple[0], &euler_table()[0]),
+        Connectivity::Eight => (&simple[1], &euler_table()[1]),
+    };
+    let mut flipped = vec![false; n];
+    // the neighbourhood code of differing pixel `k` now, and 4·Δχ of flipping it
+    let code_now = |flipped: &[bool], k: usize| -> u8 {
+        let mut code = codes[k];
+        for (bit, &l) in links[k].iter().enumerate() {
+            if l != NONE && flipped[l as usize] {
+                code ^= 1 << bit;
             }
         }
-        if kept == 0 {
-            return true;
+        code
+    };
+    let change = |k: usize, code: u8| -> i64 {
+        let d = i64::from(euler[code as usize]);
+        if x[differing[k]] {
+            -d // set to clear
+        } else {
+            d
         }
-        if kept == pending.len() {
-            return false;
+    };
+    let mut euler_change = 0i64;
+    // a work list: every pixel once in raster order, then again whenever a neighbour is
+    // flipped while it waits (at most 9 tests per pixel)
+    let mut queue: std::collections::VecDeque<usize> = (0..n).collect();
+    let mut queued = vec![true; n];
+    let mut left = n;
+    while let Some(k) = queue.pop_front() {
+        queued[k] = false;
+        let code = code_now(&flipped, k);
+        if !simple[code as usize] {
+            continue;
         }
-        pending.truncate(kept);
+        euler_change += change(k, code); // 0 for a simple pixel, kept for clarity
+        flipped[k] = true;
+        left -= 1;
+        for &l in &links[k] {
+            if l != NONE && !flipped[l as usize] && !queued[l as usize] {
+                queued[l as usize] = true;
+                queue.push_back(l as usize);
+            }
+        }
     }
-    false
+    let all_simple = left == 0;
+    let pending: Vec<usize> = (0..n).filter(|&k| !flipped[k]).collect();
+    // the pixels left, flipped anyway for the Euler number
+    for &k in &pending {
+        let code = code_now(&flipped, k);
+        euler_change += change(k, code);
+        flipped[k] = true;
+    }
+    Deformation {
+        simple: all_simple,
+        euler_change: euler_change / 4,
+    }
 }
 
 #[cfg(test)]
@@ -424,6 +444,18 @@ mod tests {
             }
             // the classical counts are equal for the two dual pairs
             assert!(simple > 0 && simple < 256);
+        }
+        // the Euler table: the change of the framed neighbourhood's Euler number
+        for (k, conn) in [Connectivity::Four, Connectivity::Eight]
+            .into_iter()
+            .enumerate()
+        {
+            for code in 0..=255u8 {
+                let d = i64::from(euler_table()[k][code as usize]);
+                let want = crate::euler_number(patch(code, true).view(), conn)
+                    - crate::euler_number(patch(code, false).view(), conn);
+                assert_eq!((d % 4, d / 4), (0, want), "{conn:?} code {code:08b}");
+            }
         }
         // the same count for both connectivities (complementing a code swaps the two roles)
         let count = |conn| (0..=255u8).filter(|&c| is_simple(c, conn)).count();
@@ -500,16 +532,18 @@ mod tests {
             let expected: Vec<usize> = a.iter().zip(b.iter()).enumerate()
                 .filter(|(_, (u, v))| u != v).map(|(i, _)| i).collect();
             prop_assert_eq!(d.differing(), &expected[..]);
+            let f = d.deformation(conn);
             prop_assert_eq!(
-                d.euler_change(conn),
+                f.euler_change,
                 crate::euler_number(b.view(), conn) - crate::euler_number(a.view(), conn)
             );
-            if d.is_simple(conn) {
+            if f.simple {
+                prop_assert_eq!(f.euler_change, 0);
                 prop_assert_eq!(betti_numbers(a.view(), conn), betti_numbers(b.view(), conn));
             }
             // the other way round (each flip is undone by the same flip)
             let back = MaskDifference::new(b.view(), a.view(), usize::MAX).unwrap();
-            if back.is_simple(conn) {
+            if back.deformation(conn).simple {
                 prop_assert_eq!(betti_numbers(a.view(), conn), betti_numbers(b.view(), conn));
             }
             if !expected.is_empty() {
@@ -518,7 +552,7 @@ mod tests {
             }
             // transposed views (copied to standard layout)
             let t = MaskDifference::new(a.t(), b.t(), usize::MAX).unwrap();
-            if t.is_simple(conn) {
+            if t.deformation(conn).simple {
                 prop_assert_eq!(betti_numbers(a.t(), conn), betti_numbers(b.t(), conn));
             }
         }
@@ -537,17 +571,17 @@ mod tests {
             let (small, large) = (disc(20.0), disc(22.5));
             let d = MaskDifference::new(small.view(), large.view(), 10_000).unwrap();
             assert!(d.differing().len() > 100);
-            assert!(d.is_simple(conn), "{conn:?}");
+            assert!(d.deformation(conn).simple, "{conn:?}");
             // a ring instead: the hole is a change of topology
             let (outer, inner) = (disc(22.5), disc(5.0));
             let ring = Array2::from_shape_fn((64, 64), |(r, c)| outer[[r, c]] && !inner[[r, c]]);
             let d = MaskDifference::new(outer.view(), ring.view(), 10_000).unwrap();
-            assert!(!d.is_simple(conn), "{conn:?}");
+            assert!(!d.deformation(conn).simple, "{conn:?}");
         }
         // shapes that differ, and an empty difference
         let a = disc(10.0);
         assert!(MaskDifference::new(a.view(), a.t().slice(ndarray::s![..63, ..]), 10).is_none());
         let d = MaskDifference::new(a.view(), a.view(), 0).unwrap();
-        assert!(d.differing().is_empty() && d.is_simple(Connectivity::Eight));
+        assert!(d.differing().is_empty() && d.deformation(Connectivity::Eight).simple);
     }
 }
