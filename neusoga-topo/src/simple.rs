@@ -8,8 +8,8 @@
 //! is simple depends only on its eight neighbours, so a sequence of simple flips is checked
 //! locally, and it keeps the Betti numbers: a mask that differs from another on a few pixels
 //! has the other's Betti numbers whenever those pixels can be flipped one at a time, each
-//! simple when it is flipped ([`MaskDifference::deformation`]). That answers "same Betti numbers?" in time proportional to the
-//! differences instead of a scan of the whole mask.
+//! simple when it is flipped ([`MaskDifference::deformation`]). That answers "same Betti
+//! numbers?" in time proportional to the differences instead of a scan of the whole mask.
 
 use crate::Connectivity;
 use ndarray::{ArrayView2, CowArray, Ix2};
