@@ -125,6 +125,36 @@ pub enum PerceptError {
         /// ONNX Runtime's message.
         message: String,
     },
+    /// A claim handed to the partition step does not have the mask's shape.
+    #[error(
+        "claim {index} is {found_rows}×{found_cols} but the mask is {rows}×{cols} (rows×cols)"
+    )]
+    ClaimShape {
+        /// Index of the claim.
+        index: usize,
+        /// Rows of the mask.
+        rows: usize,
+        /// Columns of the mask.
+        cols: usize,
+        /// Rows of the claim's map.
+        found_rows: usize,
+        /// Columns of the claim's map.
+        found_cols: usize,
+    },
+    /// A logit map (or its threshold) handed to the partition step holds a non-finite value.
+    #[error("claim {index}: the {what} at (row {row}, col {col}) is {value}; logits and thresholds must be finite")]
+    InvalidLogit {
+        /// Index of the claim.
+        index: usize,
+        /// Row of the value (0 for the threshold).
+        row: usize,
+        /// Column of the value (0 for the threshold).
+        col: usize,
+        /// The value.
+        value: f32,
+        /// `"logit"` or `"threshold"`.
+        what: &'static str,
+    },
     /// Both segmenters of a fallback chain failed.
     #[error("{primary} failed ({primary_error}) and the fallback {fallback} failed too: {fallback_error}")]
     FallbackFailed {

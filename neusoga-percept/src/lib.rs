@@ -55,6 +55,7 @@
 //! ```
 
 mod error;
+mod partition;
 mod parts;
 mod scene;
 
@@ -62,6 +63,7 @@ mod scene;
 pub mod sam;
 
 pub use error::PerceptError;
+pub use partition::{Claim, ClaimMap, PartitionOptions, PartitionReport, Partitioned, Partitioner};
 pub use parts::{PartOptions, PartSegmenter};
 pub use scene::{
     is_partition, Fallback, IdentitySegmenter, Part, Prompt, Scene, Segmentation, Segmenter,

@@ -345,6 +345,12 @@ pub trait SegmenterExt: Segmenter + Sized {
     fn or_else<B: Segmenter>(self, fallback: B) -> Fallback<Self, B> {
         Fallback::new(self, fallback)
     }
+
+    /// A segmenter whose segmentations are made partitions of the scene's mask
+    /// ([`Partitioner`](crate::Partitioner)).
+    fn partitioned(self, partitioner: crate::Partitioner) -> crate::Partitioned<Self> {
+        crate::Partitioned::new(self, partitioner)
+    }
 }
 
 impl<S: Segmenter> SegmenterExt for S {}
