@@ -164,6 +164,7 @@ impl Default for PartitionOptions {
 
 /// What [`Partitioner::resolve`] changed, step by step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PartitionReport {
     /// Claims given.
     pub claims: usize,
@@ -243,8 +244,11 @@ impl Partitioner {
             claims: claims.len(),
             ..PartitionReport::default()
         };
-        let claims = merge_duplicates(claims, inside, self.options.duplicate_iou, &mut report);
-        let mut labels = assign(&claims, inside, &mut report);
+        let cover = Coverage::new(&claims, rows, cols);
+        let (group, size) =
+            group_duplicates(&cover, inside, self.options.duplicate_iou, &mut report);
+        let mut labels = assign(&cover, inside, &group, &size, &mut report);
+        // a group's prompts are its claims', its score their best
         let mut infos: Vec<Info> = claims
             .iter()
             .map(|c| Info {
@@ -253,6 +257,18 @@ impl Partitioner {
                 backend: c.backend.clone(),
             })
             .collect();
+        for (k, &g) in group.iter().enumerate() {
+            if g != k {
+                let (prompts, score) = (infos[k].prompts.clone(), infos[k].score);
+                let into = &mut infos[g];
+                for p in prompts {
+                    if !into.prompts.contains(&p) {
+                        into.prompts.push(p);
+                    }
+                }
+                into.score = into.score.max(score);
+            }
+        }
         fill_unclaimed(
             &mut labels,
             inside,
@@ -329,119 +345,127 @@ fn standard_claim(index: usize, mut c: Claim, dim: (usize, usize)) -> Result<Cla
     Ok(c)
 }
 
-/// Step 1: claims whose in-mask pixels overlap with IoU ≥ `min_iou` become one.
-fn merge_duplicates(
-    claims: Vec<Claim>,
+/// Which claims claim each pixel: per row, the claims whose bounding box meets it.
+struct Coverage<'a> {
+    maps: Vec<Priorities<'a>>,
+    /// Per row, the claims whose claimed pixels reach into it, with their column range.
+    rows: Vec<Vec<(usize, usize, usize)>>,
+    cols: usize,
+}
+
+impl<'a> Coverage<'a> {
+    fn new(claims: &'a [Claim], rows: usize, cols: usize) -> Self {
+        let maps: Vec<Priorities<'a>> = claims.iter().map(Claim::priorities).collect();
+        let mut per_row = vec![Vec::new(); rows];
+        for (k, m) in maps.iter().enumerate() {
+            for (r, list) in per_row.iter_mut().enumerate() {
+                let row = r * cols..(r + 1) * cols;
+                let first = row.clone().find(|&i| m.get(i).is_some());
+                if let Some(lo) = first {
+                    let hi = row.rev().find(|&i| m.get(i).is_some()).unwrap_or(lo);
+                    list.push((k, lo - r * cols, hi - r * cols));
+                }
+            }
+        }
+        Self {
+            maps,
+            rows: per_row,
+            cols,
+        }
+    }
+
+    /// The claims of pixel `i` with their priorities.
+    fn claimers(&self, i: usize, out: &mut Vec<(usize, f32)>) {
+        out.clear();
+        let (r, c) = (i / self.cols, i % self.cols);
+        for &(k, lo, hi) in &self.rows[r] {
+            if (lo..=hi).contains(&c) {
+                if let Some(p) = self.maps[k].get(i) {
+                    out.push((k, p));
+                }
+            }
+        }
+    }
+}
+
+/// Step 1: each claim whose in-mask pixels overlap those of an earlier claim with IoU ≥
+/// `min_iou` joins that claim's group (the first such); returns each claim's group (the index
+/// of its first claim) and each claim's in-mask area.
+fn group_duplicates(
+    cover: &Coverage<'_>,
     inside: &[bool],
     min_iou: f32,
     report: &mut PartitionReport,
-) -> Vec<Claim> {
-    let sets: Vec<Vec<bool>> = claims
-        .iter()
-        .map(|c| {
-            let p = c.priorities();
-            (0..inside.len())
-                .map(|i| inside[i] && p.get(i).is_some())
-                .collect()
-        })
-        .collect();
-    let mut out: Vec<(Claim, Vec<bool>)> = Vec::new();
-    for (c, set) in claims.into_iter().zip(sets) {
-        let dup = out.iter().position(|(_, s)| iou(s, &set) >= min_iou);
-        match dup {
-            Some(k) => {
-                report.duplicates_merged += 1;
-                let (q, s) = &mut out[k];
-                *q = merge(q.clone(), c);
-                s.iter_mut().zip(&set).for_each(|(a, &b)| *a |= b);
+) -> (Vec<usize>, Vec<usize>) {
+    let k = cover.maps.len();
+    let mut size = vec![0usize; k];
+    let mut both: HashMap<(usize, usize), usize> = HashMap::new();
+    let mut list = Vec::new();
+    for (i, &m) in inside.iter().enumerate() {
+        cover.claimers(i, &mut list);
+        if !m {
+            report.outside_pixels += list.len();
+            continue;
+        }
+        for (x, &(a, _)) in list.iter().enumerate() {
+            size[a] += 1;
+            for &(b, _) in &list[x + 1..] {
+                *both.entry((a, b)).or_insert(0) += 1;
             }
-            None => out.push((c, set)),
         }
     }
-    out.into_iter().map(|(c, _)| c).collect()
-}
-
-fn iou(a: &[bool], b: &[bool]) -> f32 {
-    let (mut i, mut u) = (0usize, 0usize);
-    for (&x, &y) in a.iter().zip(b) {
-        i += usize::from(x & y);
-        u += usize::from(x | y);
+    let mut group: Vec<usize> = (0..k).collect();
+    for b in 0..k {
+        let dup = (0..b).find(|&a| {
+            let i = both.get(&(a, b)).copied().unwrap_or(0);
+            let u = size[a] + size[b] - i;
+            u > 0 && i as f32 >= min_iou * u as f32
+        });
+        if let Some(a) = dup {
+            group[b] = group[a];
+            report.duplicates_merged += 1;
+        }
     }
-    if u == 0 {
-        1.0
-    } else {
-        i as f32 / u as f32
-    }
-}
-
-/// Two duplicate claims as one: the union of their pixels with the larger priority, the
-/// prompts joined, the higher score.
-fn merge(a: Claim, b: Claim) -> Claim {
-    let dim = a.dim();
-    let (pa, pb) = (a.priorities(), b.priorities());
-    let priorities: Vec<f32> = (0..dim.0 * dim.1)
-        .map(|i| match (pa.get(i), pb.get(i)) {
-            (Some(x), Some(y)) => x.max(y),
-            (Some(x), None) | (None, Some(x)) => x,
-            (None, None) => f32::NEG_INFINITY,
-        })
-        .collect();
-    let mut prompts = a.prompts;
-    prompts.extend(
-        b.prompts
-            .iter()
-            .filter(|p| !prompts.contains(p))
-            .collect::<Vec<_>>(),
-    );
-    let map = ClaimMap::Logits {
-        logits: Array2::from_shape_vec(dim, priorities)
-            .unwrap_or_else(|_| Array2::from_elem(dim, f32::NEG_INFINITY)),
-        threshold: f32::MIN,
-    };
-    Claim {
-        map,
-        prompts,
-        score: a.score.max(b.score),
-        backend: a.backend,
-    }
+    (group, size)
 }
 
 /// Step 2: each mask pixel to the claim of highest priority (ties: the smaller claim, then
-/// the earlier); labels `1 + claim index`, [`NONE`] where no claim reaches.
-fn assign(claims: &[Claim], inside: &[bool], report: &mut PartitionReport) -> Vec<u32> {
-    let maps: Vec<Priorities<'_>> = claims.iter().map(Claim::priorities).collect();
-    let sizes: Vec<usize> = maps
-        .iter()
-        .map(|p| (0..inside.len()).filter(|&i| p.get(i).is_some()).count())
-        .collect();
+/// the earlier), labelled with its group: `1 + group`, [`NONE`] where no claim reaches.
+fn assign(
+    cover: &Coverage<'_>,
+    inside: &[bool],
+    group: &[usize],
+    size: &[usize],
+    report: &mut PartitionReport,
+) -> Vec<u32> {
     let mut labels = vec![NONE; inside.len()];
+    let mut list = Vec::new();
     for (i, &m) in inside.iter().enumerate() {
-        let mut best: Option<(f32, usize, usize)> = None;
-        let mut claimed = 0usize;
-        for (k, map) in maps.iter().enumerate() {
-            let Some(p) = map.get(i) else { continue };
-            claimed += 1;
-            let better = match best {
-                None => true,
-                Some((bp, bs, _)) => p > bp || (p == bp && sizes[k] < bs),
-            };
-            if better {
-                best = Some((p, sizes[k], k));
-            }
-        }
         if !m {
-            report.outside_pixels += claimed;
             continue;
         }
-        if claimed >= 2 {
-            report.contested_pixels += 1;
+        cover.claimers(i, &mut list);
+        let mut best: Option<(f32, usize, usize)> = None;
+        for &(k, p) in &list {
+            let better = match best {
+                None => true,
+                Some((bp, bs, _)) => p > bp || (p == bp && size[k] < bs),
+            };
+            if better {
+                best = Some((p, size[k], k));
+            }
+        }
+        if let Some(&(first, _)) = list.first() {
+            if list.iter().any(|&(k, _)| group[k] != group[first]) {
+                report.contested_pixels += 1;
+            }
         }
         if let Some((_, _, k)) = best {
-            labels[i] = k as u32 + 1;
+            labels[i] = group[k] as u32 + 1;
         }
     }
-    report.empty_claims = (1..=claims.len() as u32)
-        .filter(|&l| !labels.contains(&l))
+    report.empty_claims = (0..group.len())
+        .filter(|&k| group[k] == k && size[k] == 0)
         .count();
     labels
 }
@@ -644,7 +668,7 @@ fn join_pieces(
     }
     let mut groups: Vec<(usize, (bool, usize, usize))> = best.into_iter().collect();
     // settled groups first, then the larger ones
-    groups.sort_by(|a, b| b.1.cmp(&a.1));
+    groups.sort_by_key(|g| std::cmp::Reverse(g.1));
     let mut taken: HashMap<u32, usize> = HashMap::new();
     let mut group_label: HashMap<usize, u32> = HashMap::new();
     for (g, (_, _, inv)) in groups {

@@ -50,7 +50,7 @@ fn shape(rows: usize, cols: usize, blobs: &[(u8, u8, u8, bool)], noise: &[u16]) 
     let mut m = Array2::from_elem((rows, cols), false);
     for &(a, b, s, disc) in blobs {
         let (cr, cc) = (a as usize % rows, b as usize % cols);
-        let s = 1 + s as usize % (rows.max(cols) / 2);
+        let s = 1 + s as usize % (rows.max(cols) / 2).max(1);
         for r in 0..rows {
             for c in 0..cols {
                 let (dr, dc) = (r as f64 - cr as f64, c as f64 - cc as f64);
@@ -71,7 +71,10 @@ fn shape(rows: usize, cols: usize, blobs: &[(u8, u8, u8, bool)], noise: &[u16]) 
     m
 }
 
-fn claims_strategy() -> impl Strategy<Value = Vec<(Vec<(u8, u8, u8, bool)>, Vec<u16>, f32, bool)>> {
+/// A random claim: its blobs, its noise, its score, and whether it is a logit map.
+type ClaimSeed = (Vec<(u8, u8, u8, bool)>, Vec<u16>, f32, bool);
+
+fn claims_strategy() -> impl Strategy<Value = Vec<ClaimSeed>> {
     prop::collection::vec(
         (
             prop::collection::vec(any::<(u8, u8, u8, bool)>(), 1..3),

@@ -56,10 +56,12 @@ pub enum PresetKind {
     Paper,
 }
 
-/// How overlapping parts (SAM) are combined.
+/// How parts that are not a partition of the observation (SAM's) are composed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum CompositionKind {
-    /// Li's smooth union (C^n smooth maximum).
+    /// Made a partition of the observation and summed exactly (keeps the Betti numbers).
+    Sum,
+    /// Kept as given, Li's smooth union (C^n smooth maximum).
     SmoothUnion,
     /// The R-function union.
     RUnion,
@@ -130,8 +132,8 @@ pub struct PipelineArgs {
     /// error-bounded mode, when the model's boundary strays more than 2E + √2 px from the mask's).
     #[arg(long)]
     pub no_betti_check: bool,
-    /// How overlapping parts are combined.
-    #[arg(long, value_enum, default_value_t = CompositionKind::SmoothUnion)]
+    /// How parts that are not a partition of the observation are composed.
+    #[arg(long, value_enum, default_value_t = CompositionKind::Sum)]
     pub composition: CompositionKind,
     /// Also write model_world.json: the model in the observation's world units (through its frame).
     #[arg(long)]

@@ -130,6 +130,7 @@ pub fn pipeline_options(a: &PipelineArgs) -> Result<PipelineOptions, CliError> {
         radius: a.radius,
         betti_check: !a.no_betti_check,
         overlap: match a.composition {
+            CompositionKind::Sum => Overlap::Partition,
             CompositionKind::SmoothUnion => Overlap::SmoothUnion,
             CompositionKind::RUnion => Overlap::RUnion,
         },

@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::artifacts::{self, ArtifactError};
 use crate::observe::{Frame, Observation};
-use crate::pipeline::{self, Abstraction, KernelChoice, Parameters, Timings};
+use crate::pipeline::{self, Abstraction, KernelChoice, Parameters, PartsGeometry, Timings};
 use crate::render;
 
 /// The model of an abstraction re-expressed in world units through `frame`: every ring point
@@ -95,6 +95,8 @@ pub struct Report {
     pub hausdorff_directed: Option<[f64; 2]>,
     /// Parts.
     pub parts: usize,
+    /// Stage P: the parts the model is made of and how they were resolved.
+    pub segmentation: SegmentationEntry,
     /// Rings.
     pub rings: usize,
     /// Control points.
@@ -138,6 +140,7 @@ impl Report {
                 .distance
                 .map(|d| [d.observation_to_curve, d.curve_to_observation]),
             parts: m.parts,
+            segmentation: SegmentationEntry::new(a),
             rings: m.rings,
             control_points: m.control_points,
             input_points: m.input_points,
@@ -147,6 +150,69 @@ impl Report {
             lost: m.lost.clone(),
             timings_ms: a.timings,
         })
+    }
+}
+
+/// One part of the segmentation in `report.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PartEntry {
+    /// Index of the part in `model.json`'s `parts`.
+    pub id: usize,
+    /// Pixels.
+    pub area: usize,
+    /// Indices of the cores (`topology.json`'s `cores`) whose prompts it answers.
+    pub prompts: Vec<usize>,
+    /// The backend's score.
+    pub score: f32,
+}
+
+/// Stage P in `report.json`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SegmentationEntry {
+    /// Backend that produced the parts.
+    pub backend: String,
+    /// Whether the parts partition the observation (then the model is their exact sum).
+    pub partition: bool,
+    /// The parts.
+    pub parts: Vec<PartEntry>,
+    /// Length of the control polygons' seams between two parts, px (0 with one part).
+    pub seam_length: f64,
+    /// What the partition step changed in the segmenter's parts (`null` when it did not run).
+    pub resolution: Option<neusoga_percept::PartitionReport>,
+}
+
+impl SegmentationEntry {
+    /// The entry of an abstraction.
+    pub fn new(a: &Abstraction) -> Self {
+        let seg = &a.segmentation;
+        let seam_length = match &a.geometry {
+            PartsGeometry::Partition(pg) => pg
+                .network
+                .arcs
+                .iter()
+                .zip(&pg.arcs)
+                .filter(|(arc, _)| arc.left != 0 && arc.right != 0)
+                .map(|(arc, ctrl)| neusoga_scalespace::ring_length(ctrl, arc.closed))
+                .sum(),
+            PartsGeometry::Separate(_) => 0.0,
+        };
+        SegmentationEntry {
+            backend: seg.backend.clone(),
+            partition: seg.partition,
+            parts: seg
+                .parts
+                .iter()
+                .enumerate()
+                .map(|(id, p)| PartEntry {
+                    id,
+                    area: p.area(),
+                    prompts: p.prompts.clone(),
+                    score: p.score,
+                })
+                .collect(),
+            seam_length,
+            resolution: a.partition,
+        }
     }
 }
 

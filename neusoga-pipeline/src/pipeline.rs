@@ -111,7 +111,9 @@ use neusoga_areaspline::{
     ModelPart, LEVEL,
 };
 use neusoga_edt::EdtOptions;
-use neusoga_percept::{IdentitySegmenter, Prompt, Scene, Segmentation, Segmenter};
+use neusoga_percept::{
+    IdentitySegmenter, PartitionReport, Partitioner, Prompt, Scene, Segmentation, Segmenter,
+};
 use neusoga_scalespace::{
     CurveSource, GeomError, GeometryOptions, MaskGeometry, PartitionGeometry,
 };
@@ -171,11 +173,15 @@ pub enum Preset {
     Paper,
 }
 
-/// How overlapping parts are combined.
+/// How parts that are not a partition of the observation (overlapping, incomplete, outside
+/// the mask, in several pieces: SAM's) are composed.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Overlap {
-    /// Li's smooth union (default).
+    /// Made a partition of the observation ([`neusoga_percept::Partitioner`]) and summed
+    /// exactly, so the model keeps the Betti numbers the one-part model keeps (default).
+    Partition,
+    /// Kept as the segmenter gave them and combined by Li's smooth union.
     SmoothUnion,
     /// The R-function union.
     RUnion,
@@ -212,7 +218,7 @@ pub struct PipelineOptions {
     /// they agree; in the error-bounded mode also until the two masks' boundaries lie within
     /// 2E + √2 px of each other ([`metrics::far_boundary`]). Default `true`.
     pub betti_check: bool,
-    /// Composition of overlapping parts. Default [`Overlap::SmoothUnion`].
+    /// Composition of parts that are not a partition. Default [`Overlap::Partition`].
     pub overlap: Overlap,
     /// Geometry options to use instead of the preset's (advanced). Default `None`.
     pub geometry: Option<GeometryOptions>,
@@ -234,7 +240,7 @@ impl Default for PipelineOptions {
             min_radius: 0.5,
             radius_step: 0.75,
             betti_check: true,
-            overlap: Overlap::SmoothUnion,
+            overlap: Overlap::Partition,
             geometry: None,
             metrics: true,
             field: true,
@@ -435,6 +441,9 @@ pub struct Abstraction {
     pub topology: Topology,
     /// Stage P.
     pub segmentation: Segmentation,
+    /// What the partition step changed in the segmenter's parts (`None` when it did not run:
+    /// the identity, or a union composition).
+    pub partition: Option<PartitionReport>,
     /// Stage G.
     pub geometry: PartsGeometry,
     /// Control rings per part (pixel coordinates, oriented).
@@ -472,6 +481,8 @@ pub struct Abstraction {
 pub struct Pipeline {
     segmenter: Box<dyn Segmenter + Send>,
     extractor: Box<dyn TopologyExtractor + Send>,
+    /// The partition step of [`Overlap::Partition`]. Default [`Partitioner::default`].
+    pub partitioner: Partitioner,
     /// The options.
     pub options: PipelineOptions,
 }
@@ -515,6 +526,7 @@ impl Pipeline {
         Pipeline {
             segmenter: Box::new(IdentitySegmenter),
             extractor: Box::new(DefaultExtractor::default()),
+            partitioner: Partitioner::default(),
             options,
         }
     }
@@ -619,7 +631,7 @@ impl Pipeline {
             }
             let rings = gs.iter().map(|g| g.rings.clone()).collect();
             let comp = match self.options.overlap {
-                Overlap::SmoothUnion => CompositionMode::SmoothUnion,
+                Overlap::SmoothUnion | Overlap::Partition => CompositionMode::SmoothUnion,
                 Overlap::RUnion => CompositionMode::RUnion,
             };
             (PartsGeometry::Separate(gs), rings, comp)
@@ -913,6 +925,7 @@ impl Pipeline {
         let segmentation = {
             let options = &self.options;
             let segmenter = &mut self.segmenter;
+            let partitioner = &self.partitioner;
             let (grid, radius, early, edt, topology) = (&grid, radii[0], &early, &edt, &topology);
             rayon::in_place_scope(|s| {
                 if let Some((g, rings, _)) = early {
@@ -949,10 +962,16 @@ impl Pipeline {
                         *first = Some((r, before + ms(t)));
                     });
                 }
-                segment(segmenter.as_mut(), obs, edt, topology)
+                segment(
+                    segmenter.as_mut(),
+                    (options.overlap, partitioner),
+                    obs,
+                    edt,
+                    topology,
+                )
             })
         };
-        let (segmentation, segmentation_ms) = segmentation?;
+        let (segmentation, partition, segmentation_ms) = segmentation?;
         timings.segmentation = segmentation_ms;
         let is_mask = segmentation.parts.len() == 1 && same_mask(&segmentation.parts[0].mask, mask);
 
@@ -1222,6 +1241,7 @@ impl Pipeline {
             topology,
             segmenter: self.segmenter.name().to_string(),
             segmentation,
+            partition,
             geometry,
             part_rings,
             // a union's field holds the part splines, and so does a one-part sum
@@ -1332,13 +1352,16 @@ pub fn boundary_curve(
 }
 
 /// The segmentation stage: the topology's cores and voids as prompts, the EDT as the distance
-/// array; a segmenter that finds nothing falls back to the whole mask. Returns the time, ms.
+/// array; a segmenter that finds nothing falls back to the whole mask. With
+/// [`Overlap::Partition`], parts other than the mask itself are made a partition of it
+/// (`partitioner`, whose report is returned). Returns the time, ms.
 fn segment(
     segmenter: &mut dyn Segmenter,
+    (overlap, partitioner): (Overlap, &Partitioner),
     obs: &Observation,
     edt: &Array2<f32>,
     topology: &Topology,
-) -> Result<(Segmentation, f64), PipelineError> {
+) -> Result<(Segmentation, Option<PartitionReport>, f64), PipelineError> {
     let t = Instant::now();
     let mask = &obs.mask;
     let positive: Vec<Prompt> = topology
@@ -1365,7 +1388,14 @@ fn segment(
         // A segmenter that finds nothing: fall back to the whole mask.
         segmentation = IdentitySegmenter.segment(&scene)?;
     }
-    Ok((segmentation, ms(t)))
+    let is_mask = segmentation.parts.len() == 1 && same_mask(&segmentation.parts[0].mask, mask);
+    let mut report = None;
+    if overlap == Overlap::Partition && !is_mask {
+        let (s, r) = partitioner.partition(mask.view(), segmentation)?;
+        segmentation = s;
+        report = Some(r);
+    }
+    Ok((segmentation, report, ms(t)))
 }
 
 /// What a synthesis is checked against: the observation, its Betti numbers, the Betti numbers

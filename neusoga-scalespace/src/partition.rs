@@ -349,6 +349,7 @@ pub fn abstract_partition(
     }
     let network = trace_partition(labels);
     let n = network.arcs.len();
+    let traced = arcs_of_traced_rings(&network, opts);
     let mut dropped = vec![false; n];
     let mut curves = Vec::new();
     let mut curve_of = vec![None; n];
@@ -399,8 +400,8 @@ pub fn abstract_partition(
                     -1
                 },
                 min_area: opts.min_control_area(area),
-                level: 0,
-                exact: false,
+                level: if traced[i] { 2 } else { 0 },
+                exact: traced[i],
                 keep: Vec::new(),
             });
         }
@@ -456,6 +457,42 @@ pub fn abstract_partition(
         arc_reports,
         network,
     })
+}
+
+/// Per arc: whether it lies on a traced ring (of a part or of the union) that keeps its traced
+/// contour ([`GeometryOptions::keeps_traced`]: a tiny ring such as a one-pixel hole between two
+/// parts, or a thin one), so that its arcs keep every traced point, as
+/// [`abstract_mask`](crate::abstract_mask) keeps such rings.
+fn arcs_of_traced_rings(network: &BoundaryNetwork, opts: &GeometryOptions) -> Vec<bool> {
+    let n = network.arcs.len();
+    let mut traced = vec![false; n];
+    if opts.keep_traced_area <= 0.0 && opts.keep_traced_width <= 0.0 {
+        return traced;
+    }
+    let raw: Vec<Vec<Point2<f64>>> = network.arcs.iter().map(|a| a.points.clone()).collect();
+    let (none, zeros) = (vec![false; n], vec![0.0; n]);
+    let starts = start_map(network);
+    let mut mark = |rings: Vec<PartitionRing>| {
+        for r in rings {
+            let closed = r.arcs.len() == 1 && network.arcs[r.arcs[0].0].closed;
+            if closed {
+                continue; // closed loops decide by themselves
+            }
+            let length = crate::ring_length(&r.points, true);
+            if opts.keeps_traced(r.contour_area, length) {
+                for &(j, _) in &r.arcs {
+                    traced[j] = true;
+                }
+            }
+        }
+    };
+    for label in 1..=network.parts {
+        mark(assemble(network, &raw, &none, &zeros, &starts, |l| {
+            l == label
+        }));
+    }
+    mark(assemble(network, &raw, &none, &zeros, &starts, |l| l != 0));
+    traced
 }
 
 type StartMap = HashMap<(u32, u32, u8), (usize, bool)>;
