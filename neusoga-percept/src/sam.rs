@@ -47,7 +47,10 @@ use ort::environment::Environment;
 use ort::session::{Session, SessionInputValue};
 use ort::value::{Outlet, Tensor, TensorElementType, TensorRef, ValueType};
 
-use crate::{Part, PerceptError, Prompt, Scene, Segmentation, Segmenter};
+use crate::{
+    Claim, ClaimMap, Part, PartitionOptions, Partitioner, PerceptError, Prompt, Scene,
+    Segmentation, Segmenter,
+};
 
 /// SAM's per-channel pixel mean (RGB, 0–255 scale).
 pub const PIXEL_MEAN: [f32; 3] = [123.675, 116.28, 103.53];
@@ -65,8 +68,14 @@ pub const DECODER_ENV: &str = "NEUSOGA_SAM_DECODER";
 /// How the cores prompt the decoder.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum PromptMode {
-    /// One decoder call per core, voids as negatives; duplicates merged by IoU.
+    /// Objects, grown from the cores (default): the largest core not yet inside an object
+    /// prompts the decoder (voids and the cores of the objects found so far as negatives);
+    /// every core inside that answer then prompts it again, with the answer's box, so that the
+    /// decoder returns the whole object rather than the part around one core. Cores inside an
+    /// object found are not prompted again: one object costs two decoder calls.
     #[default]
+    Objects,
+    /// One decoder call per core, voids as negatives; duplicates merged by IoU.
     PerCore,
     /// One decoder call with every core and void; one part answering all cores.
     AllCores,
@@ -79,7 +88,7 @@ pub struct SamOptions {
     /// `ORT_DYLIB_PATH` environment variable. The library is loaded once per process; later
     /// segmenters reuse it.
     pub runtime: Option<PathBuf>,
-    /// Prompting mode. Default [`PromptMode::PerCore`].
+    /// Prompting mode. Default [`PromptMode::Objects`].
     pub mode: PromptMode,
     /// Pass the scene's negative prompts (voids) as negative points. Default `true`.
     pub use_negatives: bool,
@@ -99,7 +108,7 @@ impl Default for SamOptions {
     fn default() -> Self {
         Self {
             runtime: None,
-            mode: PromptMode::PerCore,
+            mode: PromptMode::Objects,
             use_negatives: true,
             mask_threshold: 0.0,
             duplicate_iou: 0.9,
@@ -130,13 +139,29 @@ impl Embedding {
     }
 }
 
-/// One decoder answer: the thresholded mask in the original image and its predicted IoU.
+/// One decoder answer: the mask logits and the thresholded mask in the original image, and the
+/// predicted IoU.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Prediction {
-    /// `[row, col]` mask of the original image's size.
+    /// `[row, col]` mask of the original image's size (logits above
+    /// [`SamOptions::mask_threshold`]).
     pub mask: Array2<bool>,
+    /// `[row, col]` logits of the original image's size.
+    pub logits: Array2<f32>,
     /// The decoder's predicted IoU of the chosen mask.
     pub score: f32,
+}
+
+/// The prompts of one decoder call, in continuous pixel coordinates (x, y) of the original
+/// image.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DecoderPrompt<'a> {
+    /// Positive points.
+    pub positive: &'a [[f64; 2]],
+    /// Negative points.
+    pub negative: &'a [[f64; 2]],
+    /// A box `[x0, y0, x1, y1]` (SAM's labels 2 and 3 for its corners).
+    pub bbox: Option<[f64; 4]>,
 }
 
 struct DecoderIo {
@@ -531,24 +556,48 @@ impl SamSegmenter {
         positive: &[[f64; 2]],
         negative: &[[f64; 2]],
     ) -> Result<Prediction, PerceptError> {
+        self.decode_prompt(
+            embedding,
+            &DecoderPrompt {
+                positive,
+                negative,
+                bbox: None,
+            },
+        )
+    }
+
+    /// Runs the decoder once with points and optionally a box (see [`DecoderPrompt`]; without a
+    /// box a padding point of label −1 is appended, as SAM's predictor does).
+    pub fn decode_prompt(
+        &mut self,
+        embedding: &Embedding,
+        prompt: &DecoderPrompt<'_>,
+    ) -> Result<Prediction, PerceptError> {
         let (w, h) = (embedding.width, embedding.height);
         let (rw, rh) = embedding.resized;
         let sx = rw as f64 / w as f64;
         let sy = rh as f64 / h as f64;
-        let n = positive.len() + negative.len() + 1;
+        let mut points: Vec<([f64; 2], f32)> = prompt
+            .positive
+            .iter()
+            .map(|&p| (p, 1.0))
+            .chain(prompt.negative.iter().map(|&p| (p, 0.0)))
+            .collect();
+        match prompt.bbox {
+            Some([x0, y0, x1, y1]) => {
+                points.push(([x0, y0], 2.0));
+                points.push(([x1, y1], 3.0));
+            }
+            None => points.push(([0.5 / sx, 0.5 / sy], -1.0)),
+        }
+        let n = points.len();
         let mut coords = Array3::<f32>::zeros((1, n, 2));
         let mut labels = Array2::<f32>::zeros((1, n));
-        for (i, (p, l)) in positive
-            .iter()
-            .map(|p| (p, 1.0))
-            .chain(negative.iter().map(|p| (p, 0.0)))
-            .enumerate()
-        {
+        for (i, (p, l)) in points.iter().enumerate() {
             coords[[0, i, 0]] = (p[0] * sx - 0.5) as f32;
             coords[[0, i, 1]] = (p[1] * sy - 0.5) as f32;
-            labels[[0, i]] = l;
+            labels[[0, i]] = *l;
         }
-        labels[[0, n - 1]] = -1.0;
         let ctx = "preparing the decoder inputs";
         let mut feeds: Vec<(Cow<'_, str>, SessionInputValue<'_>)> = vec![
             (
@@ -630,9 +679,11 @@ impl SamSegmenter {
                     context: "reading the decoder masks".into(),
                     message: e.to_string(),
                 })?;
-        let mask = postprocess(logits, embedding, self.options.mask_threshold);
+        let logits = postprocess(logits, embedding);
+        let mask = logits.mapv(|v| v > self.options.mask_threshold);
         Ok(Prediction {
             mask,
+            logits,
             score: scores[best],
         })
     }
@@ -652,6 +703,94 @@ impl SamSegmenter {
         Ok(e)
     }
 }
+
+impl SamSegmenter {
+    /// [`PromptMode::Objects`]: one claim (the decoder's logits) per object grown from the
+    /// cores; see the mode's documentation.
+    fn objects(
+        &mut self,
+        scene: &Scene<'_>,
+        embedding: &Embedding,
+        voids: &[[f64; 2]],
+    ) -> Result<Vec<Claim>, PerceptError> {
+        let (rows, cols) = scene.size();
+        let cores = scene.positive;
+        let pixel = |p: &Prompt| p.pixel(rows, cols);
+        let mut order: Vec<usize> = (0..cores.len()).collect();
+        order.sort_by(|&a, &b| cores[b].radius.total_cmp(&cores[a].radius).then(a.cmp(&b)));
+        let mut covered = vec![false; cores.len()];
+        let mut seeds: Vec<[f64; 2]> = Vec::new();
+        let mut claims = Vec::new();
+        for &i in &order {
+            if covered[i] {
+                continue;
+            }
+            covered[i] = true;
+            let mut negative = voids.to_vec();
+            negative.extend_from_slice(&seeds);
+            let seed = [cores[i].center];
+            let first = self.decode_prompt(
+                embedding,
+                &DecoderPrompt {
+                    positive: &seed,
+                    negative: &negative,
+                    bbox: None,
+                },
+            )?;
+            let answers = |m: &Array2<bool>, j: usize| {
+                pixel(&cores[j]).is_some_and(|(r, c)| m[[r, c]] && scene.mask[[r, c]])
+            };
+            // every core inside the first answer, largest first, at most MAX_POSITIVE
+            let mut inside: Vec<usize> = order
+                .iter()
+                .copied()
+                .filter(|&j| j == i || (!covered[j] && answers(&first.mask, j)))
+                .take(MAX_POSITIVE)
+                .collect();
+            let chosen = if inside.len() > 1 {
+                let positive: Vec<[f64; 2]> = inside.iter().map(|&j| cores[j].center).collect();
+                let second = self.decode_prompt(
+                    embedding,
+                    &DecoderPrompt {
+                        positive: &positive,
+                        negative: &negative,
+                        bbox: None,
+                    },
+                )?;
+                if answers(&second.mask, i) {
+                    second
+                } else {
+                    first
+                }
+            } else {
+                first
+            };
+            if !answers(&chosen.mask, i) {
+                continue; // the decoder did not answer the core: the partition fills it in
+            }
+            inside = (0..cores.len())
+                .filter(|&j| j == i || (!covered[j] && answers(&chosen.mask, j)))
+                .collect();
+            for &j in &inside {
+                covered[j] = true;
+            }
+            seeds.push(cores[i].center);
+            claims.push(Claim {
+                map: ClaimMap::Logits {
+                    logits: chosen.logits,
+                    threshold: self.options.mask_threshold,
+                },
+                prompts: inside,
+                score: chosen.score,
+                backend: "sam".into(),
+            });
+        }
+        Ok(claims)
+    }
+}
+
+/// The most positive points of one decoder call in [`PromptMode::Objects`].
+const MAX_POSITIVE: usize = 8;
 
 /// Renders a mask white on black (the image SAM sees when a scene has none).
 pub fn render_mask(mask: ArrayView2<'_, bool>) -> RgbImage {
@@ -701,12 +840,12 @@ pub fn preprocess(
     Ok((t, (rw, rh)))
 }
 
-/// Thresholds decoder logits into an original-size mask, resampling bilinearly when the logits
-/// are not at the original size (they are then taken to cover the padded `S × S` frame).
-fn postprocess(logits: ArrayView2<'_, f32>, e: &Embedding, threshold: f32) -> Array2<bool> {
+/// Decoder logits at the original size, resampled bilinearly when they are not (they are then
+/// taken to cover the padded `S × S` frame).
+fn postprocess(logits: ArrayView2<'_, f32>, e: &Embedding) -> Array2<f32> {
     let (lh, lw) = logits.dim();
     if (lh, lw) == (e.height, e.width) {
-        return logits.mapv(|v| v > threshold);
+        return logits.to_owned();
     }
     let (rw, rh) = e.resized;
     let sx = rw as f64 / e.width as f64;
@@ -726,7 +865,7 @@ fn postprocess(logits: ArrayView2<'_, f32>, e: &Embedding, threshold: f32) -> Ar
     Array2::from_shape_fn((e.height, e.width), |(r, c)| {
         let u = (c as f64 + 0.5) * sx * fx - 0.5;
         let v = (r as f64 + 0.5) * sy * fy - 0.5;
-        sample(u, v) > threshold
+        sample(u, v)
     })
 }
 
@@ -776,8 +915,16 @@ impl Segmenter for SamSegmenter {
             }
             m
         };
+        if self.options.mode == PromptMode::Objects {
+            let claims = self.objects(scene, &embedding, &negative)?;
+            let partitioner = Partitioner::new(
+                PartitionOptions::DEFAULT.with_duplicate_iou(self.options.duplicate_iou),
+            );
+            return Ok(partitioner.resolve(scene.mask, claims, "sam")?.0);
+        }
         let mut parts: Vec<Part> = Vec::new();
         match self.options.mode {
+            PromptMode::Objects => {}
             PromptMode::AllCores => {
                 let pred = self.decode(&embedding, &centers(scene.positive), &negative)?;
                 let mask = clip(pred.mask, self.options.clip_to_mask);

@@ -440,7 +440,32 @@ fn a_coco_object_prompted_at_its_cores_is_recovered() {
     let voids = voids(&mask);
     sam.options_mut().clip_to_mask = false;
     let scene = Scene::new(mask.view()).with_prompts(&cores, &voids);
+    // Objects (the default): the bicycle grown from its largest core, as a partition of the mask
     let (e0, d0) = (sam.encoder_runs(), sam.decoder_runs());
+    let objects = sam.segment(&scene).unwrap();
+    assert_eq!(sam.encoder_runs(), e0 + 1);
+    assert!(objects.partition);
+    assert!(neusoga_percept::is_partition(&objects.parts, mask.view()));
+    let calls = sam.decoder_runs() - d0;
+    assert!(
+        calls <= 2 * objects.parts.len(),
+        "{calls} decoder calls for {} parts",
+        objects.parts.len()
+    );
+    let largest = objects
+        .parts
+        .iter()
+        .map(|p| iou(&p.mask, &mask))
+        .fold(0.0, f64::max);
+    eprintln!(
+        "COCO 125303, objects: {} parts in {calls} decoder calls, largest part IoU {largest:.4}",
+        objects.parts.len()
+    );
+    // (the per-core prompts split it into wheel and frame, below)
+    assert_eq!(objects.parts.len(), 1, "the bicycle is one object");
+    // One call per core.
+    sam.options_mut().mode = PromptMode::PerCore;
+    let d0 = sam.decoder_runs();
     let seg = sam.segment(&scene).unwrap();
     assert_eq!(sam.encoder_runs(), e0 + 1);
     assert_eq!(sam.decoder_runs(), d0 + cores.len());

@@ -128,7 +128,12 @@ fn a_first_synthesis_rendered_at_another_radius_is_discarded() {
 #[test]
 fn a_false_claim_is_caught() {
     let o = &demo::demo_observations(192).unwrap()[0];
-    let a = Pipeline::new(PipelineOptions::default())
+    // the parts as the segmenter gives them (the default would complete them to a partition)
+    let options = PipelineOptions {
+        overlap: neusoga_pipeline::Overlap::SmoothUnion,
+        ..PipelineOptions::default()
+    };
+    let a = Pipeline::new(options)
         .with_segmenter(Box::new(LeftHalf))
         .run(o)
         .unwrap();
