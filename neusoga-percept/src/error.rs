@@ -155,6 +155,14 @@ pub enum PerceptError {
         /// `"logit"` or `"threshold"`.
         what: &'static str,
     },
+    /// The SAM embedding cache could not be read or written.
+    #[error("the SAM embedding cache at {path:?} failed while {message}")]
+    Cache {
+        /// The file or folder.
+        path: PathBuf,
+        /// What was being done, and the system's message.
+        message: String,
+    },
     /// Both segmenters of a fallback chain failed.
     #[error("{primary} failed ({primary_error}) and the fallback {fallback} failed too: {fallback_error}")]
     FallbackFailed {

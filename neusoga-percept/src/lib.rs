@@ -67,7 +67,7 @@ pub use partition::{Claim, ClaimMap, PartitionOptions, PartitionReport, Partitio
 pub use parts::{PartOptions, PartSegmenter};
 pub use scene::{
     is_partition, Fallback, IdentitySegmenter, Part, Prompt, Scene, Segmentation, Segmenter,
-    SegmenterExt,
+    SegmenterExt, Step,
 };
 
 #[cfg(feature = "sam")]

@@ -762,4 +762,8 @@ impl<S: Segmenter> Segmenter for Partitioned<S> {
     fn keeps_mask(&self) -> bool {
         self.inner.keeps_mask()
     }
+
+    fn steps(&self) -> Vec<crate::Step> {
+        self.inner.steps()
+    }
 }

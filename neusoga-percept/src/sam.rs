@@ -40,6 +40,7 @@ use std::collections::hash_map::DefaultHasher;
 use std::hash::{Hash, Hasher};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
+use std::time::Instant;
 
 use image::RgbImage;
 use ndarray::{Array1, Array2, Array3, Array4, ArrayView2};
@@ -49,8 +50,10 @@ use ort::value::{Outlet, Tensor, TensorElementType, TensorRef, ValueType};
 
 use crate::{
     Claim, ClaimMap, Part, PartitionOptions, Partitioner, PerceptError, Prompt, Scene,
-    Segmentation, Segmenter,
+    Segmentation, Segmenter, Step,
 };
+
+mod cache;
 
 /// SAM's per-channel pixel mean (RGB, 0–255 scale).
 pub const PIXEL_MEAN: [f32; 3] = [123.675, 116.28, 103.53];
@@ -102,6 +105,11 @@ pub struct SamOptions {
     pub clip_to_mask: bool,
     /// Intra-op threads of ONNX Runtime; 0 = ONNX Runtime's default (one per core). Default 0.
     pub threads: usize,
+    /// A folder of image embeddings shared by every run (see the `cache` module of this
+    /// file: keyed by the image bytes and the model files' hashes, written atomically, a
+    /// corrupt or foreign entry ignored and rewritten). Default `None`: embeddings are kept
+    /// in memory for the last image only.
+    pub cache: Option<PathBuf>,
 }
 
 impl Default for SamOptions {
@@ -114,6 +122,7 @@ impl Default for SamOptions {
             duplicate_iou: 0.9,
             clip_to_mask: true,
             threads: 0,
+            cache: None,
         }
     }
 }
@@ -184,6 +193,11 @@ pub struct SamSegmenter {
     encoder_runs: usize,
     decoder_runs: usize,
     cache: Option<(u64, Embedding)>,
+    /// The encoder's and decoder's files, hashed at the first use of the disk cache.
+    model_files: [PathBuf; 2],
+    model_hashes: Option<[cache::Key; 2]>,
+    cache_hits: usize,
+    steps: Vec<Step>,
 }
 
 impl std::fmt::Debug for SamSegmenter {
@@ -470,6 +484,10 @@ impl SamSegmenter {
             encoder_runs: 0,
             decoder_runs: 0,
             cache: None,
+            model_files: [encoder.to_path_buf(), decoder.to_path_buf()],
+            model_hashes: None,
+            cache_hits: 0,
+            steps: Vec::new(),
         })
     }
 
@@ -505,7 +523,12 @@ impl SamSegmenter {
         self.decoder_runs
     }
 
-    /// Forgets the cached embedding.
+    /// How many embeddings came from the disk cache ([`SamOptions::cache`]).
+    pub fn cache_hits(&self) -> usize {
+        self.cache_hits
+    }
+
+    /// Forgets the embedding kept in memory (the disk cache stays).
     pub fn clear_cache(&mut self) {
         self.cache = None;
     }
@@ -698,8 +721,58 @@ impl SamSegmenter {
                 return Ok(e.clone());
             }
         }
-        let e = self.embed(image)?;
+        let e = match self.options.cache.clone() {
+            Some(dir) => self.embedding_on_disk(&dir, image)?,
+            None => self.timed_embed(image)?,
+        };
         self.cache = Some((key, e.clone()));
+        Ok(e)
+    }
+
+    /// The encoder run, timed into the steps.
+    fn timed_embed(&mut self, image: &RgbImage) -> Result<Embedding, PerceptError> {
+        let t = Instant::now();
+        let e = self.embed(image)?;
+        self.steps.push(step("encoder", t, 1));
+        Ok(e)
+    }
+
+    /// The embedding from the disk cache in `dir`, or from the encoder (then written there).
+    fn embedding_on_disk(
+        &mut self,
+        dir: &Path,
+        image: &RgbImage,
+    ) -> Result<Embedding, PerceptError> {
+        let t = Instant::now();
+        let models = match self.model_hashes {
+            Some(h) => h,
+            None => {
+                let h = [
+                    cache::file_hash(&self.model_files[0])?,
+                    cache::file_hash(&self.model_files[1])?,
+                ];
+                self.model_hashes = Some(h);
+                h
+            }
+        };
+        let key = cache::key(&models, self.input_size, image);
+        let found = cache::read(dir, &key).filter(|e| {
+            (e.width, e.height, e.input_size)
+                == (
+                    image.width() as usize,
+                    image.height() as usize,
+                    self.input_size,
+                )
+        });
+        if let Some(e) = found {
+            self.cache_hits += 1;
+            self.steps.push(step("cache_read", t, 1));
+            return Ok(e);
+        }
+        let e = self.timed_embed(image)?;
+        let t = Instant::now();
+        cache::write(dir, &key, &e)?;
+        self.steps.push(step("cache_write", t, 1));
         Ok(e)
     }
 }
@@ -786,6 +859,15 @@ impl SamSegmenter {
             });
         }
         Ok(claims)
+    }
+}
+
+/// A step that began at `t`.
+fn step(name: &'static str, t: Instant, count: usize) -> Step {
+    Step {
+        name,
+        ms: t.elapsed().as_secs_f64() * 1e3,
+        count,
     }
 }
 
@@ -891,6 +973,7 @@ impl Segmenter for SamSegmenter {
     /// core ([`PromptMode::PerCore`]) or one in all ([`PromptMode::AllCores`]). A scene without
     /// positive prompts gives no part. Empty masks are dropped.
     fn segment(&mut self, scene: &Scene<'_>) -> Result<Segmentation, PerceptError> {
+        self.steps.clear();
         scene.validate()?;
         if scene.positive.is_empty() {
             return Ok(Segmentation::new(Vec::new(), "sam", scene.mask));
@@ -916,12 +999,19 @@ impl Segmenter for SamSegmenter {
             m
         };
         if self.options.mode == PromptMode::Objects {
+            let (t, calls) = (Instant::now(), self.decoder_runs);
             let claims = self.objects(scene, &embedding, &negative)?;
+            self.steps
+                .push(step("decoder", t, self.decoder_runs - calls));
+            let t = Instant::now();
             let partitioner = Partitioner::new(
                 PartitionOptions::DEFAULT.with_duplicate_iou(self.options.duplicate_iou),
             );
-            return Ok(partitioner.resolve(scene.mask, claims, "sam")?.0);
+            let out = partitioner.resolve(scene.mask, claims, "sam")?.0;
+            self.steps.push(step("partition", t, 1));
+            return Ok(out);
         }
+        let (t, calls) = (Instant::now(), self.decoder_runs);
         let mut parts: Vec<Part> = Vec::new();
         match self.options.mode {
             PromptMode::Objects => {}
@@ -966,10 +1056,18 @@ impl Segmenter for SamSegmenter {
                 }
             }
         }
+        self.steps
+            .push(step("decoder", t, self.decoder_runs - calls));
         Ok(Segmentation::new(parts, "sam", scene.mask))
     }
 
     fn name(&self) -> &str {
         "sam"
+    }
+
+    /// `encoder` (or `cache_read`, and `cache_write` after an encoder run), `decoder` (calls),
+    /// `partition`.
+    fn steps(&self) -> Vec<Step> {
+        self.steps.clone()
     }
 }

@@ -274,6 +274,18 @@ pub fn is_partition(parts: &[Part], mask: ArrayView2<'_, bool>) -> bool {
         .all(|&c, &m| c == u8::from(m))
 }
 
+/// The time of one sub-step of the last [`Segmenter::segment`] call.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct Step {
+    /// What the step does (`"encoder"`, `"cache_read"`, `"decoder"`, `"partition"`, …).
+    pub name: &'static str,
+    /// Wall time, ms.
+    pub ms: f64,
+    /// How many times it ran (decoder calls, say).
+    pub count: usize,
+}
+
 /// A segmentation backend: turns a [`Scene`] into parts.
 ///
 /// `segment` takes `&mut self` so that backends can keep state (ONNX sessions, caches).
@@ -290,6 +302,11 @@ pub trait Segmenter {
     fn keeps_mask(&self) -> bool {
         false
     }
+    /// The sub-steps of the last call to [`Segmenter::segment`] with their times (for reports).
+    /// Default: none.
+    fn steps(&self) -> Vec<Step> {
+        Vec::new()
+    }
 }
 
 impl<S: Segmenter + ?Sized> Segmenter for Box<S> {
@@ -302,6 +319,9 @@ impl<S: Segmenter + ?Sized> Segmenter for Box<S> {
     fn keeps_mask(&self) -> bool {
         (**self).keeps_mask()
     }
+    fn steps(&self) -> Vec<Step> {
+        (**self).steps()
+    }
 }
 
 impl<S: Segmenter + ?Sized> Segmenter for &mut S {
@@ -313,6 +333,9 @@ impl<S: Segmenter + ?Sized> Segmenter for &mut S {
     }
     fn keeps_mask(&self) -> bool {
         (**self).keeps_mask()
+    }
+    fn steps(&self) -> Vec<Step> {
+        (**self).steps()
     }
 }
 
@@ -336,6 +359,9 @@ impl<S: Segmenter> Segmenter for Result<S, PerceptError> {
     }
     fn keeps_mask(&self) -> bool {
         matches!(self, Ok(s) if s.keeps_mask())
+    }
+    fn steps(&self) -> Vec<Step> {
+        self.as_ref().map(|s| s.steps()).unwrap_or_default()
     }
 }
 
@@ -422,6 +448,15 @@ impl<A: Segmenter, B: Segmenter> Segmenter for Fallback<A, B> {
     /// Both segmenters keep the mask.
     fn keeps_mask(&self) -> bool {
         self.primary.keeps_mask() && self.fallback.keeps_mask()
+    }
+
+    /// The steps of the segmenter that answered.
+    fn steps(&self) -> Vec<Step> {
+        if self.engaged {
+            self.fallback.steps()
+        } else {
+            self.primary.steps()
+        }
     }
 }
 

@@ -185,6 +185,8 @@ fn a_model_that_is_not_sam_is_refused_with_a_listing() {
 #[test]
 fn a_disc_prompted_at_its_centre_is_recovered() {
     let Some(mut sam) = sam() else { return };
+    // the decoder's own answer (the objects mode makes a partition of the mask)
+    sam.options_mut().mode = PromptMode::PerCore;
     sam.options_mut().clip_to_mask = false;
     let mask = disc(240, 320, 170.0, 120.0, 70.0);
     let cores = [Prompt::new(170.0, 120.0, 70.0)];
@@ -253,6 +255,8 @@ fn ten_cores_cost_one_encoder_run() {
 #[test]
 fn negative_prompts_at_voids_keep_the_hole_open() {
     let Some(mut sam) = sam() else { return };
+    // the decoder's own answer (the objects mode makes a partition of the mask)
+    sam.options_mut().mode = PromptMode::PerCore;
     sam.options_mut().clip_to_mask = false;
     let (h, w) = (256, 256);
     let (cx, cy) = (128.0, 128.0);
@@ -492,4 +496,47 @@ fn a_coco_object_prompted_at_its_cores_is_recovered() {
         let (r, c) = (v.center[1] as usize, v.center[0] as usize);
         assert!(!all.parts[0].mask[[r, c]], "void at {:?} filled", v.center);
     }
+}
+
+#[test]
+fn the_disk_cache_serves_a_second_segmenter_and_survives_a_corrupt_entry() {
+    let Some(f) = files() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let opts = SamOptions {
+        runtime: Some(f.runtime.clone()),
+        cache: Some(dir.path().to_path_buf()),
+        ..SamOptions::default()
+    };
+    let mask = disc(120, 160, 80.0, 60.0, 35.0);
+    let cores = [Prompt::new(80.0, 60.0, 35.0)];
+    let scene = Scene::new(mask.view()).with_prompts(&cores, &[]);
+    let mut cold = SamSegmenter::from_files(&f.encoder, &f.decoder, opts.clone()).unwrap();
+    let a = cold.segment(&scene).unwrap();
+    assert_eq!((cold.encoder_runs(), cold.cache_hits()), (1, 0));
+    let names = |d: &std::path::Path| -> Vec<std::path::PathBuf> {
+        std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect()
+    };
+    let entries = names(dir.path());
+    assert_eq!(entries.len(), 1, "{entries:?}");
+    assert!(cold.steps().iter().any(|s| s.name == "encoder"));
+    // another segmenter (another process, say) finds the entry: no encoder run, same answer
+    let mut warm = SamSegmenter::from_files(&f.encoder, &f.decoder, opts.clone()).unwrap();
+    let b = warm.segment(&scene).unwrap();
+    assert_eq!((warm.encoder_runs(), warm.cache_hits()), (0, 1));
+    assert_eq!(a, b);
+    assert!(warm.steps().iter().any(|s| s.name == "cache_read"));
+    // a damaged entry is ignored and rewritten
+    let mut bytes = std::fs::read(&entries[0]).unwrap();
+    let mid = bytes.len() / 2;
+    bytes[mid] ^= 0x55;
+    std::fs::write(&entries[0], &bytes).unwrap();
+    let mut again = SamSegmenter::from_files(&f.encoder, &f.decoder, opts).unwrap();
+    let c = again.segment(&scene).unwrap();
+    assert_eq!((again.encoder_runs(), again.cache_hits()), (1, 0));
+    assert_eq!(a, c);
+    assert_ne!(std::fs::read(&entries[0]).unwrap(), bytes);
+    assert_eq!(names(dir.path()).len(), 1);
 }

@@ -116,6 +116,10 @@ pub struct PipelineArgs {
     /// SAM prompt decoder (ONNX); default from $NEUSOGA_SAM_DECODER.
     #[arg(long, value_name = "FILE")]
     pub sam_decoder: Option<PathBuf>,
+    /// A folder of SAM image embeddings reused across runs (keyed by the image and the model
+    /// files; the encoder runs once per image).
+    #[arg(long, value_name = "DIR")]
+    pub sam_cache: Option<PathBuf>,
     /// Parameter preset.
     #[arg(long, value_enum, default_value_t = PresetKind::Default)]
     pub preset: PresetKind,

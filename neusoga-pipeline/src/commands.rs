@@ -164,7 +164,11 @@ fn sam_segmenter(a: &PipelineArgs) -> Result<Box<dyn neusoga_percept::Segmenter 
             "--segmenter sam needs --sam-encoder FILE and --sam-decoder FILE (or $NEUSOGA_SAM_ENCODER and $NEUSOGA_SAM_DECODER)".into(),
         ));
     };
-    let s = SamSegmenter::from_files(&enc, &dec, SamOptions::default())
+    let options = SamOptions {
+        cache: a.sam_cache.clone(),
+        ..SamOptions::default()
+    };
+    let s = SamSegmenter::from_files(&enc, &dec, options)
         .map_err(|e| CliError::BadInput(one_line(e)))?;
     Ok(Box::new(s))
 }

@@ -179,6 +179,9 @@ pub struct SegmentationEntry {
     pub seam_length: f64,
     /// What the partition step changed in the segmenter's parts (`null` when it did not run).
     pub resolution: Option<neusoga_percept::PartitionReport>,
+    /// The segmenter's sub-steps (SAM: `encoder` or `cache_read`, `cache_write`, `decoder`
+    /// with its calls, `partition`) and the pipeline's `partition_check`, ms.
+    pub steps: Vec<neusoga_percept::Step>,
 }
 
 impl SegmentationEntry {
@@ -212,6 +215,7 @@ impl SegmentationEntry {
                 .collect(),
             seam_length,
             resolution: a.partition,
+            steps: a.segmentation_steps.clone(),
         }
     }
 }

@@ -112,7 +112,7 @@ use neusoga_areaspline::{
 };
 use neusoga_edt::EdtOptions;
 use neusoga_percept::{
-    IdentitySegmenter, PartitionReport, Partitioner, Prompt, Scene, Segmentation, Segmenter,
+    IdentitySegmenter, PartitionReport, Partitioner, Prompt, Scene, Segmentation, Segmenter, Step,
 };
 use neusoga_scalespace::{
     CurveSource, GeomError, GeometryOptions, MaskGeometry, PartitionGeometry,
@@ -444,6 +444,9 @@ pub struct Abstraction {
     /// What the partition step changed in the segmenter's parts (`None` when it did not run:
     /// the identity, or a union composition).
     pub partition: Option<PartitionReport>,
+    /// The segmenter's sub-steps and their times ([`Segmenter::steps`]), and the partition
+    /// step's (`partition_check`).
+    pub segmentation_steps: Vec<Step>,
     /// Stage G.
     pub geometry: PartsGeometry,
     /// Control rings per part (pixel coordinates, oriented).
@@ -971,7 +974,7 @@ impl Pipeline {
                 )
             })
         };
-        let (segmentation, partition, segmentation_ms) = segmentation?;
+        let ((segmentation, partition, segmentation_steps), segmentation_ms) = segmentation?;
         timings.segmentation = segmentation_ms;
         let is_mask = segmentation.parts.len() == 1 && same_mask(&segmentation.parts[0].mask, mask);
 
@@ -1242,6 +1245,7 @@ impl Pipeline {
             segmenter: self.segmenter.name().to_string(),
             segmentation,
             partition,
+            segmentation_steps,
             geometry,
             part_rings,
             // a union's field holds the part splines, and so does a one-part sum
@@ -1351,6 +1355,10 @@ pub fn boundary_curve(
     Ok(curves)
 }
 
+/// What the segmentation stage gives: the segmentation, the partition step's report, and
+/// the segmenter's sub-steps.
+type SegmentStage = (Segmentation, Option<PartitionReport>, Vec<Step>);
+
 /// The segmentation stage: the topology's cores and voids as prompts, the EDT as the distance
 /// array; a segmenter that finds nothing falls back to the whole mask. With
 /// [`Overlap::Partition`], parts other than the mask itself are made a partition of it
@@ -1361,7 +1369,7 @@ fn segment(
     obs: &Observation,
     edt: &Array2<f32>,
     topology: &Topology,
-) -> Result<(Segmentation, Option<PartitionReport>, f64), PipelineError> {
+) -> Result<(SegmentStage, f64), PipelineError> {
     let t = Instant::now();
     let mask = &obs.mask;
     let positive: Vec<Prompt> = topology
@@ -1384,6 +1392,7 @@ fn segment(
         scene = scene.with_image(img);
     }
     let mut segmentation = segmenter.segment(&scene)?;
+    let mut steps = segmenter.steps();
     if segmentation.parts.is_empty() {
         // A segmenter that finds nothing: fall back to the whole mask.
         segmentation = IdentitySegmenter.segment(&scene)?;
@@ -1391,11 +1400,17 @@ fn segment(
     let is_mask = segmentation.parts.len() == 1 && same_mask(&segmentation.parts[0].mask, mask);
     let mut report = None;
     if overlap == Overlap::Partition && !is_mask {
+        let t_p = Instant::now();
         let (s, r) = partitioner.partition(mask.view(), segmentation)?;
         segmentation = s;
         report = Some(r);
+        steps.push(Step {
+            name: "partition_check",
+            ms: ms(t_p),
+            count: 1,
+        });
     }
-    Ok((segmentation, report, ms(t)))
+    Ok(((segmentation, report, steps), ms(t)))
 }
 
 /// What a synthesis is checked against: the observation, its Betti numbers, the Betti numbers
