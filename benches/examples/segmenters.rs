@@ -15,8 +15,10 @@
 //! * **time** — median wall time of `Pipeline::run`, and of stage P alone.
 //!
 //! Run: `cargo run --release -p neusoga-benches --features sam --example segmenters [-- DATA_DIR
-//! [--instances]]` (`--instances` also prints one line per instance and segmenter). Skips with
-//! a message when the data folder is absent. Results go to `docs/performance.md`.
+//! [--instances] [--sam-cache DIR]]` (`--instances` also prints one line per instance and
+//! segmenter; `--sam-cache` reuses SAM's image embeddings from that folder, so a second run
+//! times a warm cache). Skips with a message when the data folder is absent. Results go to
+//! `docs/performance.md`.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -134,7 +136,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 }
 
 /// The segmenters to compare: name and pipeline.
-fn pipelines() -> Vec<(&'static str, Pipeline)> {
+fn pipelines(sam_cache: Option<PathBuf>) -> Vec<(&'static str, Pipeline)> {
     let options = PipelineOptions::default();
     let mut out = vec![
         ("identity", Pipeline::new(options.clone())),
@@ -145,22 +147,30 @@ fn pipelines() -> Vec<(&'static str, Pipeline)> {
         ),
     ];
     #[cfg(feature = "sam")]
-    match neusoga_percept::SamSegmenter::from_env(neusoga_percept::SamOptions::default()) {
+    match neusoga_percept::SamSegmenter::from_env(neusoga_percept::SamOptions {
+        cache: sam_cache,
+        ..neusoga_percept::SamOptions::default()
+    }) {
         Ok(sam) => out.push(("sam", Pipeline::new(options).with_segmenter(Box::new(sam)))),
         Err(e) => println!("sam skipped: {e}"),
     }
     #[cfg(not(feature = "sam"))]
     {
-        let _ = options;
+        let _ = (options, sam_cache);
         println!("sam skipped: build with --features sam");
     }
     out
 }
 
 fn main() {
-    let mut args = std::env::args().skip(1);
-    let data = PathBuf::from(args.next().unwrap_or("../shared/data".into()));
-    let per_instance = args.any(|a| a == "--instances");
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let data = PathBuf::from(args.first().cloned().unwrap_or("../shared/data".into()));
+    let per_instance = args.iter().any(|a| a == "--instances");
+    let sam_cache = args
+        .iter()
+        .position(|a| a == "--sam-cache")
+        .and_then(|i| args.get(i + 1))
+        .map(PathBuf::from);
     if !data.is_dir() {
         println!("skipped: no data folder at {}", data.display());
         return;
@@ -172,7 +182,7 @@ fn main() {
         cases.len()
     );
     let mut results: Vec<(&str, Vec<Option<Outcome>>)> = Vec::new();
-    for (name, mut pipeline) in pipelines() {
+    for (name, mut pipeline) in pipelines(sam_cache) {
         let outcomes = cases
             .iter()
             .map(|case| {
@@ -216,6 +226,32 @@ fn main() {
         );
     }
     if per_instance {
+        println!();
+        println!(
+            "| image | {} |",
+            results
+                .iter()
+                .map(|r| format!("{} IoU / Hausdorff / Betti", r.0))
+                .collect::<Vec<_>>()
+                .join(" | ")
+        );
+        println!("|---|{}", "---|".repeat(results.len()));
+        for (k, case) in cases.iter().enumerate() {
+            let cells: Vec<String> = results
+                .iter()
+                .map(|(_, o)| {
+                    o[k].as_ref().map_or("failed".into(), |o| {
+                        format!(
+                            "{:.4} / {:.2} / {}",
+                            o.iou,
+                            o.hausdorff,
+                            if o.betti_kept { "kept" } else { "lost" }
+                        )
+                    })
+                })
+                .collect();
+            println!("| {} | {} |", case.image_id, cells.join(" | "));
+        }
         println!();
         println!(
             "| image | annotation | {} |",

@@ -71,11 +71,14 @@ pub const DECODER_ENV: &str = "NEUSOGA_SAM_DECODER";
 /// How the cores prompt the decoder.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum PromptMode {
-    /// Objects, grown from the cores (default): the largest core not yet inside an object
-    /// prompts the decoder (voids and the cores of the objects found so far as negatives);
-    /// every core inside that answer then prompts it again, with the answer's box, so that the
-    /// decoder returns the whole object rather than the part around one core. Cores inside an
-    /// object found are not prompted again: one object costs two decoder calls.
+    /// Objects, grown from the cores (default). The largest core not yet inside an object
+    /// prompts the decoder twice, with the voids and the seeds of the objects found so far in
+    /// its connected component as negative points: once with the box of what is left of its
+    /// component, once without; the answer with the larger product of predicted IoU and
+    /// share of its pixels inside the mask is the object (an answer that misses the core is
+    /// never taken). Cores inside an object are not prompted again: one object costs two
+    /// decoder calls. The answers' logits are then resolved into a partition of the mask
+    /// ([`Partitioner`], highest logit wins).
     #[default]
     Objects,
     /// One decoder call per core, voids as negatives; duplicates merged by IoU.
@@ -778,7 +781,7 @@ impl SamSegmenter {
 }
 
 impl SamSegmenter {
-    /// [`PromptMode::Objects`]: one claim (the decoder's logits) per object grown from the
+    /// [`PromptMode::Objects`]: one claim (the decoder's logits) per object, grown from the
     /// cores; see the mode's documentation.
     fn objects(
         &mut self,
@@ -788,78 +791,128 @@ impl SamSegmenter {
     ) -> Result<Vec<Claim>, PerceptError> {
         let (rows, cols) = scene.size();
         let cores = scene.positive;
-        let pixel = |p: &Prompt| p.pixel(rows, cols);
-        let mut order: Vec<usize> = (0..cores.len()).collect();
+        let (component, _) = components8(scene.mask);
+        let at = |p: &Prompt| p.pixel(rows, cols).filter(|&(r, c)| scene.mask[[r, c]]);
+        let mut order: Vec<usize> = (0..cores.len())
+            .filter(|&i| at(&cores[i]).is_some())
+            .collect();
         order.sort_by(|&a, &b| cores[b].radius.total_cmp(&cores[a].radius).then(a.cmp(&b)));
-        let mut covered = vec![false; cores.len()];
-        let mut seeds: Vec<[f64; 2]> = Vec::new();
+        let mut covered = Array2::from_elem((rows, cols), false);
+        let mut seeds: Vec<(u32, [f64; 2])> = Vec::new();
         let mut claims = Vec::new();
         for &i in &order {
-            if covered[i] {
+            let Some((r, c)) = at(&cores[i]) else {
+                continue;
+            };
+            if covered[[r, c]] {
                 continue;
             }
-            covered[i] = true;
+            let comp = component[[r, c]];
+            // the box of what is left of the core's component
+            let bbox = remainder_box(&component, comp, &covered);
             let mut negative = voids.to_vec();
-            negative.extend_from_slice(&seeds);
+            negative.extend(seeds.iter().filter(|s| s.0 == comp).map(|s| s.1));
             let seed = [cores[i].center];
-            let first = self.decode_prompt(
-                embedding,
-                &DecoderPrompt {
-                    positive: &seed,
-                    negative: &negative,
-                    bbox: None,
-                },
-            )?;
-            let answers = |m: &Array2<bool>, j: usize| {
-                pixel(&cores[j]).is_some_and(|(r, c)| m[[r, c]] && scene.mask[[r, c]])
+            let mut prompt = DecoderPrompt {
+                positive: &seed,
+                negative: &negative,
+                bbox,
             };
-            // every core inside the first answer, largest first, at most MAX_POSITIVE
-            let mut inside: Vec<usize> = order
-                .iter()
-                .copied()
-                .filter(|&j| j == i || (!covered[j] && answers(&first.mask, j)))
-                .take(MAX_POSITIVE)
-                .collect();
-            let chosen = if inside.len() > 1 {
-                let positive: Vec<[f64; 2]> = inside.iter().map(|&j| cores[j].center).collect();
-                let second = self.decode_prompt(
-                    embedding,
-                    &DecoderPrompt {
-                        positive: &positive,
-                        negative: &negative,
-                        bbox: None,
-                    },
-                )?;
-                if answers(&second.mask, i) {
-                    second
-                } else {
-                    first
+            let mut answer = self.decode_prompt(embedding, &prompt)?;
+            if prompt.bbox.is_some() {
+                // the point alone too: the answer the decoder is surer of (its predicted IoU)
+                prompt.bbox = None;
+                let point = self.decode_prompt(embedding, &prompt)?;
+                let quality = |a: &Prediction| a.score * inside_share(&a.mask, scene.mask);
+                if !answer.mask[[r, c]]
+                    || (point.mask[[r, c]] && quality(&point) > quality(&answer))
+                {
+                    answer = point;
                 }
-            } else {
-                first
-            };
-            if !answers(&chosen.mask, i) {
+            }
+            if !answer.mask[[r, c]] {
                 continue; // the decoder did not answer the core: the partition fills it in
             }
-            inside = (0..cores.len())
-                .filter(|&j| j == i || (!covered[j] && answers(&chosen.mask, j)))
+            ndarray::Zip::from(&mut covered)
+                .and(&answer.mask)
+                .and(&scene.mask)
+                .for_each(|v, &a, &m| *v |= a && m);
+            let inside: Vec<usize> = (0..cores.len())
+                .filter(|&j| j == i || at(&cores[j]).is_some_and(|(rr, cc)| answer.mask[[rr, cc]]))
                 .collect();
-            for &j in &inside {
-                covered[j] = true;
-            }
-            seeds.push(cores[i].center);
+            seeds.push((comp, cores[i].center));
             claims.push(Claim {
                 map: ClaimMap::Logits {
-                    logits: chosen.logits,
+                    logits: answer.logits,
                     threshold: self.options.mask_threshold,
                 },
                 prompts: inside,
-                score: chosen.score,
+                score: answer.score,
                 backend: "sam".into(),
             });
         }
         Ok(claims)
     }
+}
+
+/// The share of `answer`'s pixels inside `mask` (1 for an empty answer).
+fn inside_share(answer: &Array2<bool>, mask: ArrayView2<'_, bool>) -> f32 {
+    let (mut n, mut inside) = (0usize, 0usize);
+    ndarray::Zip::from(answer).and(mask).for_each(|&a, &m| {
+        n += usize::from(a);
+        inside += usize::from(a && m);
+    });
+    if n == 0 {
+        1.0
+    } else {
+        inside as f32 / n as f32
+    }
+}
+
+/// 8-connected components of `mask`: a label per pixel (0 outside, `1..=n`) and `n`.
+fn components8(mask: ArrayView2<'_, bool>) -> (Array2<u32>, u32) {
+    let (rows, cols) = mask.dim();
+    let mut label = Array2::<u32>::zeros((rows, cols));
+    let mut n = 0;
+    let mut stack = Vec::new();
+    for r0 in 0..rows {
+        for c0 in 0..cols {
+            if !mask[[r0, c0]] || label[[r0, c0]] != 0 {
+                continue;
+            }
+            n += 1;
+            label[[r0, c0]] = n;
+            stack.push((r0, c0));
+            while let Some((r, c)) = stack.pop() {
+                for rr in r.saturating_sub(1)..(r + 2).min(rows) {
+                    for cc in c.saturating_sub(1)..(c + 2).min(cols) {
+                        if mask[[rr, cc]] && label[[rr, cc]] == 0 {
+                            label[[rr, cc]] = n;
+                            stack.push((rr, cc));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    (label, n)
+}
+
+/// The box `[x0, y0, x1, y1]` (pixel edges) of the pixels of component `comp` not yet
+/// `covered`, `None` when there are none.
+fn remainder_box(component: &Array2<u32>, comp: u32, covered: &Array2<bool>) -> Option<[f64; 4]> {
+    let mut b: Option<[usize; 4]> = None;
+    for ((r, c), &l) in component.indexed_iter() {
+        if l != comp || covered[[r, c]] {
+            continue;
+        }
+        let e = b.get_or_insert([c, r, c, r]);
+        e[0] = e[0].min(c);
+        e[1] = e[1].min(r);
+        e[2] = e[2].max(c);
+        e[3] = e[3].max(r);
+    }
+    b.map(|[x0, y0, x1, y1]| [x0 as f64, y0 as f64, x1 as f64 + 1.0, y1 as f64 + 1.0])
 }
 
 /// A step that began at `t`.
@@ -870,9 +923,6 @@ fn step(name: &'static str, t: Instant, count: usize) -> Step {
         count,
     }
 }
-
-/// The most positive points of one decoder call in [`PromptMode::Objects`].
-const MAX_POSITIVE: usize = 8;
 
 /// Renders a mask white on black (the image SAM sees when a scene has none).
 pub fn render_mask(mask: ArrayView2<'_, bool>) -> RgbImage {
