@@ -11,6 +11,13 @@
 //! backend. [`SegmenterExt::or_else`] chains a fallback that is used when the first segmenter
 //! errors or finds no part.
 //!
+//! # The partition contract
+//!
+//! Stage G sums the parts' fields, exact only for a partition of the mask. [`Partitioner`]
+//! turns any set of [`Claim`]s (masks or logit maps, overlapping, incomplete, outside the
+//! mask) into a partition of 8-connected parts, and [`SegmenterExt::partitioned`] applies it to
+//! every answer of a segmenter; the [`partition`] module documents the rules.
+//!
 //! # Conventions
 //!
 //! Pixel (row r, col c) is the unit square [c, c+1] × [r, r+1]; its centre is (c + 0.5, r + 0.5);
@@ -55,7 +62,7 @@
 //! ```
 
 mod error;
-mod partition;
+pub mod partition;
 mod parts;
 mod scene;
 

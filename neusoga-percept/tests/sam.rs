@@ -220,6 +220,8 @@ fn ten_cores_cost_one_encoder_run() {
         cores.push(Prompt::new(x, y, 18.0));
     }
     let scene = Scene::new(mask.view()).with_prompts(&cores, &[]);
+    // one decoder call per core
+    sam.options_mut().mode = PromptMode::PerCore;
     let (e0, d0) = (sam.encoder_runs(), sam.decoder_runs());
     let seg = sam.segment(&scene).unwrap();
     assert_eq!(sam.encoder_runs(), e0 + 1);
@@ -250,6 +252,16 @@ fn ten_cores_cost_one_encoder_run() {
     assert_eq!((sam.encoder_runs(), sam.decoder_runs()), (e0 + 1, d0 + 11));
     assert_eq!(all.parts.len(), 1);
     assert_eq!(all.parts[0].prompts, (0..10).collect::<Vec<_>>());
+    // Objects: each disc one object of two decoder calls (box and point), no encoder run
+    sam.options_mut().mode = PromptMode::Objects;
+    let objects = sam.segment(&scene).unwrap();
+    assert_eq!((sam.encoder_runs(), sam.decoder_runs()), (e0 + 1, d0 + 31));
+    assert_eq!(objects.parts.len(), 10);
+    for (k, p) in objects.parts.iter().enumerate() {
+        assert_eq!(p.prompts, vec![k]);
+        let d = disc(h, w, cores[k].center[0], cores[k].center[1], 18.0);
+        assert_eq!(p.mask, d, "disc {k}: the object is its component");
+    }
 }
 
 #[test]

@@ -96,11 +96,15 @@
 //!
 //! # Composition of parts
 //!
-//! One part (identity segmenter) → one area spline. A true partition (part decomposition) → the
-//! rings of every part come from [`neusoga_scalespace::abstract_partition`], which simplifies
-//! each shared boundary once, so `Σ part fields = whole field` exactly; the model's composition
-//! is `sum`. Overlapping parts (SAM) → the parts' fields are combined with Li's smooth union
-//! (default) or the R-union ([`Overlap`]).
+//! One part (identity segmenter) → one area spline. Any other segmentation is first made a
+//! partition of the observation ([`Overlap::Partition`], the default: every mask pixel in
+//! exactly one 8-connected part, by [`neusoga_percept::Partitioner`]); the rings of every part
+//! then come from [`neusoga_scalespace::abstract_partition`], which simplifies each shared
+//! boundary once, so `Σ part fields = whole field` exactly and the model's composition is
+//! `sum`. The Betti check, the radius search and the traced fallback apply to that sum as to
+//! one part (arcs of tiny or thin rings keep their traced points, as one part's rings do).
+//! With [`Overlap::SmoothUnion`] or [`Overlap::RUnion`], parts that are not a partition keep
+//! the segmenter's masks and their fields are combined by Li's smooth union or the R-union.
 
 use std::time::Instant;
 

@@ -55,8 +55,8 @@ pub use abstraction::{
 };
 pub use error::GeomError;
 pub use partition::{
-    abstract_partition, trace_partition, Arc, ArcReport, BoundaryNetwork, PartitionGeometry,
-    PartitionRing,
+    abstract_partition, abstract_partition_within, trace_partition, Arc, ArcReport,
+    BoundaryNetwork, PartitionGeometry, PartitionRing,
 };
 pub use refine::CurveSource;
 pub use simplify::{

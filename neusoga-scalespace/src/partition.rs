@@ -348,6 +348,263 @@ pub fn abstract_partition(
         }
     }
     let network = trace_partition(labels);
+    let fixed = vec![None; network.arcs.len()];
+    simplify_network(network, opts, fixed, &HashMap::new())
+}
+
+/// [`abstract_partition`] whose union keeps the control polygons of `whole`, the
+/// [`abstract_mask`](crate::abstract_mask) of the region (labels ≠ 0) with the same options:
+/// the model of the parts then sums to the one-part model's field, so the partition keeps
+/// whatever the one-part model keeps (Betti numbers, IoU, boundary distances), up to rounding.
+///
+/// Every arc between a part and the outside becomes the piece of `whole`'s ring of its traced
+/// contour between the projections of its two junctions onto that ring (inserted as
+/// vertices); a closed arc becomes the whole ring. Only the seams between two parts are fused
+/// and simplified, their ends at the outline moved to those projections. Seams are not kept
+/// from crossing the outline: a part's rings may then cross near a junction, but the sum, in
+/// which every seam cancels, is the union's field exactly.
+///
+/// Falls back to [`abstract_partition`] (and says so in the second value, `false`) when
+/// `whole` does not fit `labels` (a traced outline arc of the partition on no contour of
+/// `whole`, or on one that `whole` dropped).
+pub fn abstract_partition_within(
+    labels: ArrayView2<u32>,
+    whole: &crate::MaskGeometry,
+    opts: &GeometryOptions,
+) -> Result<(PartitionGeometry, bool), GeomError> {
+    opts.validate()?;
+    let pixels = labels.len();
+    if let Some(&label) = labels.iter().max() {
+        if label as usize > pixels {
+            return Err(GeomError::LabelOutOfRange { label, pixels });
+        }
+    }
+    let network = trace_partition(labels);
+    match outline_from(&network, whole) {
+        Some((fixed, moved)) => Ok((simplify_network(network, opts, fixed, &moved)?, true)),
+        None => Ok((abstract_partition(labels, opts)?, false)),
+    }
+}
+
+/// Key of a traced point (mid-edge points have half-integer coordinates).
+fn half_key(p: Point2<f64>) -> (i64, i64) {
+    ((2.0 * p.x).round() as i64, (2.0 * p.y).round() as i64)
+}
+
+/// The fixed control polygons of the outline arcs (pieces of `whole`'s rings) and the new
+/// places of the outline junctions; `None` when `whole` does not fit the network.
+fn outline_from(
+    network: &BoundaryNetwork,
+    whole: &crate::MaskGeometry,
+) -> Option<(Vec<FixedArc>, HashMap<(i64, i64), Point2<f64>>)> {
+    // traced point → contour, contour → ring
+    let mut contour_of: HashMap<(i64, i64), usize> = HashMap::new();
+    for (k, c) in whole.contours.iter().enumerate() {
+        for &p in &c.points {
+            contour_of.insert(half_key(p), k);
+        }
+    }
+    let mut ring_of = vec![None; whole.contours.len()];
+    for (r, rep) in whole.reports.iter().enumerate() {
+        *ring_of.get_mut(rep.contour)? = Some(r);
+    }
+    // every outline arc's ring (an open arc's second point is its first mid-edge point)
+    let mut arc_ring = vec![None; network.arcs.len()];
+    for (i, a) in network.arcs.iter().enumerate() {
+        if a.right != 0 {
+            continue;
+        }
+        let probe = if a.closed {
+            a.points.first()?
+        } else {
+            a.points.get(1)?
+        };
+        let contour = *contour_of.get(&half_key(*probe))?;
+        arc_ring[i] = Some(ring_of[contour]?);
+    }
+    // the junctions on each ring, projected onto it and inserted as vertices
+    let mut on_ring: Vec<Vec<Point2<f64>>> = vec![Vec::new(); whole.rings.len()];
+    for (i, a) in network.arcs.iter().enumerate() {
+        if let (Some(r), false) = (arc_ring[i], a.closed) {
+            for end in [a.points.first()?, a.points.last()?] {
+                if !on_ring[r].contains(end) {
+                    on_ring[r].push(*end);
+                }
+            }
+        }
+    }
+    let mut moved = HashMap::new();
+    let mut rings: Vec<(Vec<Point2<f64>>, HashMap<(i64, i64), usize>)> = Vec::new();
+    for (r, junctions) in on_ring.iter().enumerate() {
+        let (ring, index) = insert_projections(&whole.rings[r], junctions);
+        for (j, &k) in junctions.iter().zip(&index) {
+            moved.insert((j.x.round() as i64, j.y.round() as i64), ring[k]);
+        }
+        let at = junctions
+            .iter()
+            .zip(index)
+            .map(|(j, k)| ((j.x.round() as i64, j.y.round() as i64), k))
+            .collect();
+        rings.push((ring, at));
+    }
+    let mut fixed = vec![None; network.arcs.len()];
+    for (i, a) in network.arcs.iter().enumerate() {
+        let Some(r) = arc_ring[i] else { continue };
+        let rep = &whole.reports[r];
+        let (ring, at) = &rings[r];
+        let piece = if a.closed {
+            oriented_like(ring.clone(), &a.points)
+        } else {
+            let key = |p: &Point2<f64>| (p.x.round() as i64, p.y.round() as i64);
+            let (from, to) = (
+                *at.get(&key(a.points.first()?))?,
+                *at.get(&key(a.points.last()?))?,
+            );
+            ring_piece(ring, from, to, &a.points)
+        };
+        fixed[i] = Some((piece, rep.max_deviation, rep.source));
+    }
+    Some((fixed, moved))
+}
+
+/// `ring` with the projection of every point of `points` onto it inserted as a vertex (none
+/// where it falls on a vertex), and the index of each projection in the new ring.
+fn insert_projections(
+    ring: &[Point2<f64>],
+    points: &[Point2<f64>],
+) -> (Vec<Point2<f64>>, Vec<usize>) {
+    let n = ring.len();
+    // (segment, t, point) of each projection
+    let proj: Vec<(usize, f64, Point2<f64>)> = points
+        .iter()
+        .map(|&p| {
+            (0..n)
+                .map(|s| {
+                    let (a, b) = (ring[s], ring[(s + 1) % n]);
+                    let e = b - a;
+                    let len2 = e.norm_squared();
+                    let t = if len2 > 0.0 {
+                        ((p - a).dot(&e) / len2).clamp(0.0, 1.0)
+                    } else {
+                        0.0
+                    };
+                    let q = a + e * t;
+                    (s, t, q, (p - q).norm_squared())
+                })
+                .min_by(|x, y| x.3.total_cmp(&y.3))
+                .map(|(s, t, q, _)| (s, t, q))
+                .unwrap_or((0, 0.0, p))
+        })
+        .collect();
+    let mut order: Vec<usize> = (0..points.len()).collect();
+    order.sort_by(|&a, &b| {
+        (proj[a].0, proj[a].1)
+            .partial_cmp(&(proj[b].0, proj[b].1))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    let mut out = Vec::with_capacity(n + points.len());
+    let mut index = vec![0usize; points.len()];
+    let mut next = 0;
+    for s in 0..n {
+        out.push(ring[s]);
+        while next < order.len() && proj[order[next]].0 == s {
+            let (_, t, q) = proj[order[next]];
+            let end = ring[(s + 1) % n];
+            index[order[next]] = if t <= 1e-12 {
+                out.len() - 1
+            } else if t >= 1.0 - 1e-12 {
+                usize::MAX // the next vertex, fixed below
+            } else {
+                if out.last() != Some(&q) {
+                    out.push(q);
+                }
+                let _ = end;
+                out.len() - 1
+            };
+            next += 1;
+        }
+    }
+    // projections onto a segment's end are the next vertex (the first one for the last)
+    for (k, idx) in index.iter_mut().enumerate() {
+        if *idx == usize::MAX {
+            let s = proj[k].0;
+            let target = ring[(s + 1) % n];
+            *idx = out.iter().position(|&p| p == target).unwrap_or(0);
+        }
+    }
+    (out, index)
+}
+
+/// `ring` reversed if its orientation differs from the traced `like`'s.
+fn oriented_like(mut ring: Vec<Point2<f64>>, like: &[Point2<f64>]) -> Vec<Point2<f64>> {
+    if (crate::signed_area(&ring) > 0.0) != (crate::signed_area(like) > 0.0) {
+        ring.reverse();
+    }
+    ring
+}
+
+/// The piece of `ring` from vertex `from` to vertex `to` (both included) that follows the
+/// traced arc `traced`: forward or backward along the ring, whichever passes nearer to the
+/// arc's middle point (a loop through one junction: the one of the arc's orientation).
+fn ring_piece(
+    ring: &[Point2<f64>],
+    from: usize,
+    to: usize,
+    traced: &[Point2<f64>],
+) -> Vec<Point2<f64>> {
+    let n = ring.len();
+    let walk = |step: usize| {
+        let mut v = vec![ring[from]];
+        let mut k = from;
+        loop {
+            k = (k + step) % n;
+            v.push(ring[k]);
+            if k == to || v.len() > n {
+                break;
+            }
+        }
+        v
+    };
+    let looped = traced.first() == traced.last();
+    if from == to && !looped {
+        // two junctions projected onto one vertex
+        return vec![ring[from], ring[to]];
+    }
+    let forward = walk(1);
+    let backward = walk(n - 1);
+    if from == to {
+        let area = |v: &[Point2<f64>]| crate::signed_area(v);
+        return if (area(&forward) > 0.0) == (area(traced) > 0.0) {
+            forward
+        } else {
+            backward
+        };
+    }
+    let mid = traced[traced.len() / 2];
+    let dist = |v: &[Point2<f64>]| {
+        v.windows(2)
+            .map(|w| crate::simplify::segment_distance_sq(mid, w[0], w[1]))
+            .fold(f64::INFINITY, f64::min)
+    };
+    if dist(&forward) <= dist(&backward) {
+        forward
+    } else {
+        backward
+    }
+}
+
+/// A control polygon given for an arc (not simplified): its points, deviation and source.
+type FixedArc = Option<(Vec<Point2<f64>>, f64, CurveSource)>;
+
+/// Simplifies every arc of `network` but the `fixed` ones, moves the ends of the simplified
+/// open arcs that start or end at a junction of `moved` (pixel-corner coordinates) there, and
+/// assembles the parts' and the union's rings.
+fn simplify_network(
+    network: BoundaryNetwork,
+    opts: &GeometryOptions,
+    fixed: Vec<FixedArc>,
+    moved: &HashMap<(i64, i64), Point2<f64>>,
+) -> Result<PartitionGeometry, GeomError> {
     let n = network.arcs.len();
     let traced = arcs_of_traced_rings(&network, opts);
     let mut dropped = vec![false; n];
@@ -355,6 +612,9 @@ pub fn abstract_partition(
     let mut curve_of = vec![None; n];
     let mut samples_of = vec![0usize; n];
     for (i, arc) in network.arcs.iter().enumerate() {
+        if fixed[i].is_some() {
+            continue;
+        }
         if arc.closed {
             let area = crate::signed_area(&arc.points);
             let len = crate::ring_length(&arc.points, true);
@@ -411,17 +671,22 @@ pub fn abstract_partition(
     let mut arc_reports = Vec::with_capacity(n);
     let mut devs = vec![0.0; n];
     for (i, arc) in network.arcs.iter().enumerate() {
-        let (ctrl, dev, source) = match curve_of[i] {
-            Some(ci) => {
+        let (ctrl, dev, source) = match (&fixed[i], curve_of[i]) {
+            (Some(f), _) => f.clone(),
+            (None, Some(ci)) => {
                 let c = &curves[ci];
                 let src = match c.level {
                     0 => CurveSource::Hybrid,
                     1 => CurveSource::Fine,
                     _ => CurveSource::Traced,
                 };
-                (c.control(), c.max_deviation(), src)
+                let mut ctrl = c.control();
+                if !arc.closed {
+                    move_ends(&mut ctrl, moved);
+                }
+                (ctrl, c.max_deviation(), src)
             }
-            None => (Vec::new(), 0.0, CurveSource::Traced),
+            (None, None) => (Vec::new(), 0.0, CurveSource::Traced),
         };
         devs[i] = dev;
         arc_reports.push(ArcReport {
@@ -493,6 +758,22 @@ fn arcs_of_traced_rings(network: &BoundaryNetwork, opts: &GeometryOptions) -> Ve
     }
     mark(assemble(network, &raw, &none, &zeros, &starts, |l| l != 0));
     traced
+}
+
+/// Moves the end points of an open arc's control polygon that lie at a pixel corner of
+/// `moved` to their new place.
+fn move_ends(ctrl: &mut [Point2<f64>], moved: &HashMap<(i64, i64), Point2<f64>>) {
+    if moved.is_empty() {
+        return;
+    }
+    let n = ctrl.len();
+    for k in [0, n.saturating_sub(1)] {
+        if let Some(p) = ctrl.get(k) {
+            if let Some(q) = moved.get(&(p.x.round() as i64, p.y.round() as i64)) {
+                ctrl[k] = *q;
+            }
+        }
+    }
 }
 
 type StartMap = HashMap<(u32, u32, u8), (usize, bool)>;
