@@ -620,8 +620,16 @@ impl Pipeline {
                 CompositionMode::Sum,
             )
         } else if segmentation.partition {
+            // the union as one part, whose control polygons the partition keeps: the sum of
+            // the parts is then the one-part model's field
             let labels = segmentation.labels(rows, cols);
-            let pg = neusoga_scalespace::abstract_partition(labels.view(), geometry_options)?;
+            let union = labels.mapv(|l| l != 0);
+            let whole = neusoga_scalespace::abstract_mask(union.view(), geometry_options)?;
+            let (pg, _) = neusoga_scalespace::abstract_partition_within(
+                labels.view(),
+                &whole,
+                geometry_options,
+            )?;
             let rings = pg.parts.clone();
             (
                 PartsGeometry::Partition(Box::new(pg)),

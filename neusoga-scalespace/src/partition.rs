@@ -366,7 +366,10 @@ pub fn abstract_partition(
 ///
 /// Falls back to [`abstract_partition`] (and says so in the second value, `false`) when
 /// `whole` does not fit `labels` (a traced outline arc of the partition on no contour of
-/// `whole`, or on one that `whole` dropped).
+/// `whole`, or on one that `whole` dropped), or when the union assembled this way differs from
+/// `whole`'s area by more than 2 px² (a junction that one ring passes twice, at a corner where
+/// two pieces of a component touch diagonally, is placed on one of its two visits only, which
+/// moves the outline there by a fraction of a pixel).
 pub fn abstract_partition_within(
     labels: ArrayView2<u32>,
     whole: &crate::MaskGeometry,
@@ -380,11 +383,35 @@ pub fn abstract_partition_within(
         }
     }
     let network = trace_partition(labels);
-    match outline_from(&network, whole) {
-        Some((fixed, moved)) => Ok((simplify_network(network, opts, fixed, &moved)?, true)),
-        None => Ok((abstract_partition(labels, opts)?, false)),
+    if let Some((fixed, moved)) = outline_from(&network, whole) {
+        let g = simplify_network(network, opts, fixed, &moved)?;
+        // the union must be `whole`'s region (a junction that its ring passes twice, where
+        // two pieces of one component touch at a corner, is not placed on the right visit)
+        let area =
+            |rings: &[Vec<Point2<f64>>]| rings.iter().map(|r| crate::signed_area(r)).sum::<f64>();
+        let (a, b) = (area(&g.union), area(&whole.rings));
+        if (a - b).abs() <= AREA_SLACK + 1e-9 * b.abs() {
+            return Ok((g, true));
+        }
     }
+    Ok((abstract_partition(labels, opts)?, false))
 }
+
+/// The most px² by which the union assembled by [`abstract_partition_within`] may differ from
+/// the one-part rings' region: a junction that a ring passes twice (where two pieces of a
+/// component touch at a corner) is placed on one visit, which moves the outline there by a
+/// fraction of a pixel; a larger difference (a ring piece taken the wrong way round) falls
+/// back to [`abstract_partition`].
+const AREA_SLACK: f64 = 2.0;
+
+/// A pixel corner (a junction), in integer coordinates.
+type Corner = (i64, i64);
+
+/// The vertex of each junction in a ring.
+type JunctionAt = HashMap<Corner, usize>;
+
+/// The new places of moved junctions.
+type Moved = HashMap<Corner, Point2<f64>>;
 
 /// Key of a traced point (mid-edge points have half-integer coordinates).
 fn half_key(p: Point2<f64>) -> (i64, i64) {
@@ -396,14 +423,29 @@ fn half_key(p: Point2<f64>) -> (i64, i64) {
 fn outline_from(
     network: &BoundaryNetwork,
     whole: &crate::MaskGeometry,
-) -> Option<(Vec<FixedArc>, HashMap<(i64, i64), Point2<f64>>)> {
-    // traced point → contour, contour → ring
-    let mut contour_of: HashMap<(i64, i64), usize> = HashMap::new();
+) -> Option<(Vec<FixedArc>, Moved)> {
+    // traced point → (contour, index along it), contour → ring
+    let mut contour_of: HashMap<(i64, i64), (usize, usize)> = HashMap::new();
     for (k, c) in whole.contours.iter().enumerate() {
-        for &p in &c.points {
-            contour_of.insert(half_key(p), k);
+        for (i, &p) in c.points.iter().enumerate() {
+            contour_of.insert(half_key(p), (k, i));
         }
     }
+    // whether the outline arcs run along their contours (and rings) or against them: every
+    // outline arc has the region on the same side, so one arc with two traced points tells
+    let along = network.arcs.iter().find_map(|a| {
+        let mids = if a.closed {
+            &a.points[..]
+        } else {
+            a.points.get(1..a.points.len().saturating_sub(1))?
+        };
+        let (&(k1, i1), &(k2, i2)) = (
+            contour_of.get(&half_key(*mids.first()?))?,
+            contour_of.get(&half_key(*mids.get(1)?))?,
+        );
+        let n = whole.contours.get(k1)?.points.len();
+        (a.right == 0 && k1 == k2).then_some((i1 + 1) % n == i2)
+    });
     let mut ring_of = vec![None; whole.contours.len()];
     for (r, rep) in whole.reports.iter().enumerate() {
         *ring_of.get_mut(rep.contour)? = Some(r);
@@ -419,7 +461,7 @@ fn outline_from(
         } else {
             a.points.get(1)?
         };
-        let contour = *contour_of.get(&half_key(*probe))?;
+        let (contour, _) = *contour_of.get(&half_key(*probe))?;
         arc_ring[i] = Some(ring_of[contour]?);
     }
     // the junctions on each ring, projected onto it and inserted as vertices
@@ -434,7 +476,8 @@ fn outline_from(
         }
     }
     let mut moved = HashMap::new();
-    let mut rings: Vec<(Vec<Point2<f64>>, HashMap<(i64, i64), usize>)> = Vec::new();
+    // per ring: the ring with the junctions inserted, and each junction's vertex
+    let mut rings: Vec<(Vec<Point2<f64>>, JunctionAt)> = Vec::new();
     for (r, junctions) in on_ring.iter().enumerate() {
         let (ring, index) = insert_projections(&whole.rings[r], junctions);
         for (j, &k) in junctions.iter().zip(&index) {
@@ -460,7 +503,7 @@ fn outline_from(
                 *at.get(&key(a.points.first()?))?,
                 *at.get(&key(a.points.last()?))?,
             );
-            ring_piece(ring, from, to, &a.points)
+            ring_piece(ring, from, to, along?, a.points.first() == a.points.last())
         };
         fixed[i] = Some((piece, rep.max_deviation, rep.source));
     }
@@ -543,54 +586,32 @@ fn oriented_like(mut ring: Vec<Point2<f64>>, like: &[Point2<f64>]) -> Vec<Point2
     ring
 }
 
-/// The piece of `ring` from vertex `from` to vertex `to` (both included) that follows the
-/// traced arc `traced`: forward or backward along the ring, whichever passes nearer to the
-/// arc's middle point (a loop through one junction: the one of the arc's orientation).
+/// The piece of `ring` from vertex `from` to vertex `to` (both included), along the ring's
+/// orientation if `forward`, else against it; `looped`: the arc leaves and returns to one
+/// junction (the whole ring).
 fn ring_piece(
     ring: &[Point2<f64>],
     from: usize,
     to: usize,
-    traced: &[Point2<f64>],
+    forward: bool,
+    looped: bool,
 ) -> Vec<Point2<f64>> {
     let n = ring.len();
-    let walk = |step: usize| {
-        let mut v = vec![ring[from]];
-        let mut k = from;
-        loop {
-            k = (k + step) % n;
-            v.push(ring[k]);
-            if k == to || v.len() > n {
-                break;
-            }
-        }
-        v
-    };
-    let looped = traced.first() == traced.last();
     if from == to && !looped {
         // two junctions projected onto one vertex
         return vec![ring[from], ring[to]];
     }
-    let forward = walk(1);
-    let backward = walk(n - 1);
-    if from == to {
-        let area = |v: &[Point2<f64>]| crate::signed_area(v);
-        return if (area(&forward) > 0.0) == (area(traced) > 0.0) {
-            forward
-        } else {
-            backward
-        };
+    let step = if forward { 1 } else { n - 1 };
+    let mut v = vec![ring[from]];
+    let mut k = from;
+    loop {
+        k = (k + step) % n;
+        v.push(ring[k]);
+        if k == to || v.len() > n {
+            break;
+        }
     }
-    let mid = traced[traced.len() / 2];
-    let dist = |v: &[Point2<f64>]| {
-        v.windows(2)
-            .map(|w| crate::simplify::segment_distance_sq(mid, w[0], w[1]))
-            .fold(f64::INFINITY, f64::min)
-    };
-    if dist(&forward) <= dist(&backward) {
-        forward
-    } else {
-        backward
-    }
+    v
 }
 
 /// A control polygon given for an arc (not simplified): its points, deviation and source.
@@ -603,7 +624,7 @@ fn simplify_network(
     network: BoundaryNetwork,
     opts: &GeometryOptions,
     fixed: Vec<FixedArc>,
-    moved: &HashMap<(i64, i64), Point2<f64>>,
+    moved: &Moved,
 ) -> Result<PartitionGeometry, GeomError> {
     let n = network.arcs.len();
     let traced = arcs_of_traced_rings(&network, opts);
@@ -762,7 +783,7 @@ fn arcs_of_traced_rings(network: &BoundaryNetwork, opts: &GeometryOptions) -> Ve
 
 /// Moves the end points of an open arc's control polygon that lie at a pixel corner of
 /// `moved` to their new place.
-fn move_ends(ctrl: &mut [Point2<f64>], moved: &HashMap<(i64, i64), Point2<f64>>) {
+fn move_ends(ctrl: &mut [Point2<f64>], moved: &Moved) {
     if moved.is_empty() {
         return;
     }

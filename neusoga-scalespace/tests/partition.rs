@@ -5,8 +5,8 @@ use std::collections::HashMap;
 use nalgebra::Point2;
 use ndarray::Array2;
 use neusoga_scalespace::{
-    abstract_partition, rings_conflict, signed_area, trace_partition, GeometryOptions,
-    PartitionGeometry,
+    abstract_mask, abstract_partition, abstract_partition_within, rings_conflict, signed_area,
+    trace_partition, GeometryOptions, PartitionGeometry,
 };
 use proptest::prelude::*;
 
@@ -220,5 +220,80 @@ proptest! {
     #[test]
     fn blocky_partitions_add_up(l in blocky_strategy(), tol in 0.3f64..3.0) {
         check(&l, &GeometryOptions { dp_tolerance: tol, ..Default::default() });
+    }
+}
+
+/// [`abstract_partition_within`]: the parts' edges add up to the union's exactly, and the
+/// union is the one-part geometry's rings with the junctions inserted (the same vertices in
+/// the same order, collinear points added: the same polygons).
+fn check_within(labels: &Array2<u32>, opts: &GeometryOptions) {
+    let union = labels.mapv(|l| l != 0);
+    let whole = abstract_mask(union.view(), opts).unwrap();
+    let (g, fits) = abstract_partition_within(labels.view(), &whole, opts).unwrap();
+    let parts_net = net(&edges(g.parts.iter().flatten()));
+    let union_net = net(&edges(g.union.iter()));
+    assert_eq!(
+        parts_net, union_net,
+        "parts' edges minus shared pairs must equal the union's"
+    );
+    if !fits {
+        return;
+    }
+    let wa: f64 = whole.rings.iter().map(|r| signed_area(r)).sum();
+    let ua: f64 = g.union.iter().map(|r| signed_area(r)).sum();
+    assert!(
+        (wa - ua).abs() <= 1e-9 * wa.abs().max(1.0),
+        "areas {wa} vs {ua}"
+    );
+    // every edge of the one-part rings is in the union, or split there at inserted junctions:
+    // each of its vertices is a union vertex, and the union's edges stay on its segments
+    let vertices: std::collections::HashSet<(u64, u64)> =
+        g.union.iter().flatten().map(|&p| key(p)).collect();
+    for p in whole.rings.iter().flatten() {
+        assert!(
+            vertices.contains(&key(*p)),
+            "vertex {p:?} of the one-part rings is lost"
+        );
+    }
+    let on_whole = |p: Point2<f64>| {
+        whole.rings.iter().any(|r| {
+            (0..r.len()).any(|i| {
+                let (a, b) = (r[i], r[(i + 1) % r.len()]);
+                let e = b - a;
+                let t = ((p - a).dot(&e) / e.norm_squared().max(1e-300)).clamp(0.0, 1.0);
+                (a + e * t - p).norm() <= 1e-9
+            })
+        })
+    };
+    for p in g.union.iter().flatten() {
+        assert!(on_whole(*p), "union vertex {p:?} is off the one-part rings");
+    }
+}
+
+#[test]
+fn within_keeps_the_one_part_rings_of_a_split_ellipse_with_a_hole() {
+    let mask = Array2::from_shape_fn((80, 100), |(r, c)| {
+        let (y, x) = (r as f64 - 40.0, c as f64 - 50.0);
+        x * x / 1600.0 + y * y / 900.0 < 1.0 && (x - 10.0).powi(2) + y * y >= 64.0
+    });
+    // three parts; the seam between 2 and 3 runs through the hole
+    let labels = Array2::from_shape_fn((80, 100), |(r, c)| match (mask[[r, c]], c < 50, r < 40) {
+        (false, _, _) => 0,
+        (true, true, _) => 1,
+        (true, false, true) => 2,
+        (true, false, false) => 3,
+    });
+    let opts = GeometryOptions::default();
+    let whole = abstract_mask(mask.view(), &opts).unwrap();
+    let (_, fits) = abstract_partition_within(labels.view(), &whole, &opts).unwrap();
+    assert!(fits);
+    check_within(&labels, &opts);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(60))]
+    #[test]
+    fn within_blocky_partitions_add_up_to_the_one_part_rings(l in blocky_strategy(), tol in 0.3f64..3.0) {
+        check_within(&l, &GeometryOptions { dp_tolerance: tol, ..Default::default() });
     }
 }
