@@ -69,6 +69,7 @@ fn help_lists_every_subcommand_and_option() {
         "--segmenter",
         "--sam-encoder",
         "--sam-decoder",
+        "--sam-cache",
         "--degree",
         "--radius",
         "--max-error",
@@ -420,4 +421,123 @@ fn demo_and_batch() {
     // The bad point cloud fails once per view; the others are not affected.
     assert!(summary.contains("2 failure(s)"), "{summary}");
     assert!(stderr(&o).contains("bad.txt"));
+}
+
+/// A dumbbell (two discs joined by a bar) with a hole in one disc: the part decomposition's
+/// report lists the parts, their seam and the partition step, and the model keeps the hole.
+fn dumbbell(path: &Path) {
+    write_png(path, 160, 80, |x, y| {
+        let d = |cx: f64, r: f64| ((x as f64 - cx).powi(2) + (y as f64 - 40.0).powi(2)).sqrt() < r;
+        let hole = ((x as f64 - 40.0).powi(2) + (y as f64 - 40.0).powi(2)).sqrt() < 8.0;
+        (d(40.0, 30.0) && !hole)
+            || d(120.0, 30.0)
+            || ((40..120).contains(&x) && (34..46).contains(&y))
+    });
+}
+
+fn report(dir: &Path) -> serde_json::Value {
+    serde_json::from_slice(&std::fs::read(dir.join("report.json")).unwrap()).unwrap()
+}
+
+#[test]
+fn report_lists_the_parts_of_a_partition_and_the_model_keeps_the_hole() {
+    let tmp = tempfile::tempdir().unwrap();
+    let mask = tmp.path().join("dumbbell.png");
+    dumbbell(&mask);
+    let out = tmp.path().join("out");
+    let (mask_s, out_s) = (mask.to_str().unwrap(), out.to_str().unwrap());
+    let o = neusoga(&["run", mask_s, "--out", out_s, "--segmenter", "parts"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let r = report(&out);
+    let seg = &r["segmentation"];
+    assert_eq!(seg["backend"], "parts");
+    assert_eq!(seg["partition"], true);
+    let parts = seg["parts"].as_array().unwrap();
+    assert!(parts.len() >= 2, "{seg}");
+    let area: u64 = parts.iter().map(|p| p["area"].as_u64().unwrap()).sum();
+    assert!(seg["seam_length"].as_f64().unwrap() > 5.0, "{seg}");
+    assert!(seg["resolution"].is_object(), "{seg}");
+    assert_eq!(
+        seg["resolution"]["parts"].as_u64().unwrap() as usize,
+        parts.len()
+    );
+    assert!(seg["steps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|s| s["name"] == "partition_check"));
+    assert_eq!(r["betti_observation"], r["betti_model"]);
+    assert_eq!(r["betti_model"]["b1"], 1);
+    // the parts' areas add up to the observation's
+    let identity = tmp.path().join("identity");
+    let o = neusoga(&["run", mask_s, "--out", identity.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let one = report(&identity);
+    assert_eq!(
+        one["segmentation"]["parts"][0]["area"].as_u64().unwrap(),
+        area
+    );
+    assert!(one["segmentation"]["resolution"].is_null());
+    // the composed model fits the observation as the one-part model does
+    let (a, b) = (r["iou"].as_f64().unwrap(), one["iou"].as_f64().unwrap());
+    assert!((a - b).abs() <= 0.002, "IoU {a} vs one part {b}");
+}
+
+#[cfg(feature = "sam")]
+#[test]
+fn sam_reuses_its_embedding_cache_across_runs() {
+    let env = |v: &str| {
+        std::env::var_os(v)
+            .map(PathBuf::from)
+            .filter(|p| p.is_file())
+    };
+    let (Some(_), Some(enc), Some(dec)) = (
+        env("ORT_DYLIB_PATH"),
+        env("NEUSOGA_SAM_ENCODER"),
+        env("NEUSOGA_SAM_DECODER"),
+    ) else {
+        assert!(
+            std::env::var_os("NEUSOGA_REQUIRE_SAM").is_none(),
+            "NEUSOGA_REQUIRE_SAM is set but the SAM files are not"
+        );
+        eprintln!("skipped: no SAM runtime and models (eval \"$(bash scripts/fetch-sam.sh)\")");
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    let mask = tmp.path().join("dumbbell.png");
+    dumbbell(&mask);
+    let cache = tmp.path().join("cache");
+    let mut steps = Vec::new();
+    for k in 0..2 {
+        let out = tmp.path().join(format!("out{k}"));
+        let o = neusoga(&[
+            "run",
+            mask.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--segmenter",
+            "sam",
+            "--sam-encoder",
+            enc.to_str().unwrap(),
+            "--sam-decoder",
+            dec.to_str().unwrap(),
+            "--sam-cache",
+            cache.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        let r = report(&out);
+        assert_eq!(r["segmentation"]["partition"], true);
+        assert_eq!(r["betti_observation"], r["betti_model"]);
+        let names: Vec<String> = r["segmentation"]["steps"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| s["name"].as_str().unwrap().to_string())
+            .collect();
+        steps.push(names);
+    }
+    assert!(steps[0].contains(&"encoder".to_string()), "{steps:?}");
+    assert!(steps[1].contains(&"cache_read".to_string()), "{steps:?}");
+    assert!(!steps[1].contains(&"encoder".to_string()), "{steps:?}");
+    assert_eq!(std::fs::read_dir(&cache).unwrap().count(), 1);
 }
