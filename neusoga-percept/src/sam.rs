@@ -72,13 +72,13 @@ pub const DECODER_ENV: &str = "NEUSOGA_SAM_DECODER";
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum PromptMode {
     /// Objects, grown from the cores (default). The largest core not yet inside an object
-    /// prompts the decoder twice, with the voids and the seeds of the objects found so far in
-    /// its connected component as negative points: once with the box of what is left of its
-    /// component, once without; the answer with the larger product of predicted IoU and
-    /// share of its pixels inside the mask is the object (an answer that misses the core is
-    /// never taken). Cores inside an object are not prompted again: one object costs two
-    /// decoder calls. The answers' logits are then resolved into a partition of the mask
-    /// ([`Partitioner`], highest logit wins).
+    /// prompts the decoder with the voids and the seeds of the objects found so far in its
+    /// connected component as negative points: first alone, then, unless that answer already
+    /// holds 95 % of what is left of the component, with the box of what is left; the answer with
+    /// the larger product of predicted IoU and share of its pixels inside the mask is the
+    /// object (an answer that misses the core is never taken). Cores inside an object are not
+    /// prompted again: one object costs one or two decoder calls. The answers' logits are
+    /// then resolved into a partition of the mask ([`Partitioner`], highest logit wins).
     #[default]
     Objects,
     /// One decoder call per core, voids as negatives; duplicates merged by IoU.
@@ -808,26 +808,36 @@ impl SamSegmenter {
                 continue;
             }
             let comp = component[[r, c]];
-            // the box of what is left of the core's component
-            let bbox = remainder_box(&component, comp, &covered);
             let mut negative = voids.to_vec();
             negative.extend(seeds.iter().filter(|s| s.0 == comp).map(|s| s.1));
             let seed = [cores[i].center];
             let mut prompt = DecoderPrompt {
                 positive: &seed,
                 negative: &negative,
-                bbox,
+                bbox: None,
             };
             let mut answer = self.decode_prompt(embedding, &prompt)?;
+            // the box of what is left of the core's component, unless the point's answer
+            // already holds nearly all of it (an object alone in its component)
+            let (mut left, mut held) = (0usize, 0usize);
+            ndarray::Zip::from(&component)
+                .and(&covered)
+                .and(&answer.mask)
+                .for_each(|&l, &v, &a| {
+                    let rest = l == comp && !v;
+                    left += usize::from(rest);
+                    held += usize::from(rest && a);
+                });
+            let whole = answer.mask[[r, c]] && held as f64 >= WHOLE_SHARE * left as f64;
+            prompt.bbox = remainder_box(&component, comp, &covered).filter(|_| !whole);
             if prompt.bbox.is_some() {
-                // the point alone too: the answer the decoder is surer of (its predicted IoU)
-                prompt.bbox = None;
-                let point = self.decode_prompt(embedding, &prompt)?;
+                let boxed = self.decode_prompt(embedding, &prompt)?;
+                // the answer the decoder is surer of, and that stays inside the mask
                 let quality = |a: &Prediction| a.score * inside_share(&a.mask, scene.mask);
-                if !answer.mask[[r, c]]
-                    || (point.mask[[r, c]] && quality(&point) > quality(&answer))
+                if boxed.mask[[r, c]]
+                    && (!answer.mask[[r, c]] || quality(&boxed) >= quality(&answer))
                 {
-                    answer = point;
+                    answer = boxed;
                 }
             }
             if !answer.mask[[r, c]] {
@@ -897,6 +907,10 @@ fn components8(mask: ArrayView2<'_, bool>) -> (Array2<u32>, u32) {
     }
     (label, n)
 }
+
+/// In [`PromptMode::Objects`], a point's answer that holds this share of what is left of its
+/// component is the object without a box call.
+const WHOLE_SHARE: f64 = 0.95;
 
 /// The box `[x0, y0, x1, y1]` (pixel edges) of the pixels of component `comp` not yet
 /// `covered`, `None` when there are none.

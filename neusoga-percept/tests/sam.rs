@@ -252,10 +252,11 @@ fn ten_cores_cost_one_encoder_run() {
     assert_eq!((sam.encoder_runs(), sam.decoder_runs()), (e0 + 1, d0 + 11));
     assert_eq!(all.parts.len(), 1);
     assert_eq!(all.parts[0].prompts, (0..10).collect::<Vec<_>>());
-    // Objects: each disc one object of two decoder calls (box and point), no encoder run
+    // Objects: each disc one object of one decoder call (its point's answer holds all of its
+    // component, so no box call follows), no encoder run
     sam.options_mut().mode = PromptMode::Objects;
     let objects = sam.segment(&scene).unwrap();
-    assert_eq!((sam.encoder_runs(), sam.decoder_runs()), (e0 + 1, d0 + 31));
+    assert_eq!((sam.encoder_runs(), sam.decoder_runs()), (e0 + 1, d0 + 21));
     assert_eq!(objects.parts.len(), 10);
     for (k, p) in objects.parts.iter().enumerate() {
         assert_eq!(p.prompts, vec![k]);
