@@ -20,6 +20,7 @@
 
 use nalgebra::Point2;
 use ndarray::Array2;
+use neusoga_benches::median;
 use neusoga_pipeline::metrics;
 use neusoga_pipeline::observe::{
     self, CocoSelection, Instances, Observation, ObserveOptions, View,
@@ -44,19 +45,6 @@ struct Score {
 struct Column {
     scores: Vec<Score>,
     failures: usize,
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
 }
 
 impl Column {

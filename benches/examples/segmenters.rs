@@ -20,6 +20,7 @@
 //! times a warm cache). Skips with a message when the data folder is absent. Results go to
 //! `docs/performance.md`.
 
+use neusoga_benches::median;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -119,19 +120,6 @@ fn score(case: &Case, a: &Abstraction, total_ms: f64) -> Outcome {
         total_ms,
         segmentation_ms: a.timings.segmentation,
         parts: a.part_rings.len(),
-    }
-}
-
-fn median(mut v: Vec<f64>) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
     }
 }
 

@@ -340,13 +340,7 @@ pub fn abstract_partition(
     labels: ArrayView2<u32>,
     opts: &GeometryOptions,
 ) -> Result<PartitionGeometry, GeomError> {
-    opts.validate()?;
-    let pixels = labels.len();
-    if let Some(&label) = labels.iter().max() {
-        if label as usize > pixels {
-            return Err(GeomError::LabelOutOfRange { label, pixels });
-        }
-    }
+    check_input(labels, opts)?;
     let network = trace_partition(labels);
     let fixed = vec![None; network.arcs.len()];
     simplify_network(network, opts, fixed, &HashMap::new())
@@ -375,13 +369,7 @@ pub fn abstract_partition_within(
     whole: &crate::MaskGeometry,
     opts: &GeometryOptions,
 ) -> Result<(PartitionGeometry, bool), GeomError> {
-    opts.validate()?;
-    let pixels = labels.len();
-    if let Some(&label) = labels.iter().max() {
-        if label as usize > pixels {
-            return Err(GeomError::LabelOutOfRange { label, pixels });
-        }
-    }
+    check_input(labels, opts)?;
     let network = trace_partition(labels);
     if let Some((fixed, moved)) = outline_from(&network, whole) {
         let g = simplify_network(network, opts, fixed, &moved)?;
@@ -403,6 +391,18 @@ pub fn abstract_partition_within(
 /// fraction of a pixel; a larger difference (a ring piece taken the wrong way round) falls
 /// back to [`abstract_partition`].
 const AREA_SLACK: f64 = 2.0;
+
+/// Valid options and no label above the number of pixels.
+fn check_input(labels: ArrayView2<u32>, opts: &GeometryOptions) -> Result<(), GeomError> {
+    opts.validate()?;
+    let pixels = labels.len();
+    match labels.iter().max() {
+        Some(&label) if label as usize > pixels => {
+            Err(GeomError::LabelOutOfRange { label, pixels })
+        }
+        _ => Ok(()),
+    }
+}
 
 /// A pixel corner (a junction), in integer coordinates.
 type Corner = (i64, i64);
