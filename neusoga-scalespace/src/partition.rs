@@ -360,10 +360,10 @@ pub fn abstract_partition(
 ///
 /// Falls back to [`abstract_partition`] (and says so in the second value, `false`) when
 /// `whole` does not fit `labels` (a traced outline arc of the partition on no contour of
-/// `whole`, or on one that `whole` dropped), or when the union assembled this way differs from
-/// `whole`'s area by more than 2 px² (a junction that one ring passes twice, at a corner where
-/// two pieces of a component touch diagonally, is placed on one of its two visits only, which
-/// moves the outline there by a fraction of a pixel).
+/// `whole`, or on one that `whole` dropped), or when the union assembled this way does not
+/// have `whole`'s area (a junction that one ring passes twice, at a corner where two pieces of
+/// a component touch diagonally, is placed on one of its two visits only; even a fraction of a
+/// pixel there can open or close a one-pixel hole).
 pub fn abstract_partition_within(
     labels: ArrayView2<u32>,
     whole: &crate::MaskGeometry,
@@ -378,19 +378,12 @@ pub fn abstract_partition_within(
         let area =
             |rings: &[Vec<Point2<f64>>]| rings.iter().map(|r| crate::signed_area(r)).sum::<f64>();
         let (a, b) = (area(&g.union), area(&whole.rings));
-        if (a - b).abs() <= AREA_SLACK + 1e-9 * b.abs() {
+        if (a - b).abs() <= 1e-9 * b.abs().max(1.0) {
             return Ok((g, true));
         }
     }
     Ok((abstract_partition(labels, opts)?, false))
 }
-
-/// The most px² by which the union assembled by [`abstract_partition_within`] may differ from
-/// the one-part rings' region: a junction that a ring passes twice (where two pieces of a
-/// component touch at a corner) is placed on one visit, which moves the outline there by a
-/// fraction of a pixel; a larger difference (a ring piece taken the wrong way round) falls
-/// back to [`abstract_partition`].
-const AREA_SLACK: f64 = 2.0;
 
 /// Valid options and no label above the number of pixels.
 fn check_input(labels: ArrayView2<u32>, opts: &GeometryOptions) -> Result<(), GeomError> {

@@ -241,15 +241,10 @@ fn check_within(labels: &Array2<u32>, opts: &GeometryOptions) {
     }
     let wa: f64 = whole.rings.iter().map(|r| signed_area(r)).sum();
     let ua: f64 = g.union.iter().map(|r| signed_area(r)).sum();
-    // within the documented slack (a junction that a ring passes twice is placed once) …
     assert!(
-        (wa - ua).abs() <= 2.0 + 1e-9 * wa.abs(),
+        (wa - ua).abs() <= 1e-9 * wa.abs().max(1.0),
         "areas {wa} vs {ua}"
     );
-    if (wa - ua).abs() > 1e-9 * wa.abs().max(1.0) {
-        return;
-    }
-    // … and otherwise exactly the one-part rings:
     // every edge of the one-part rings is in the union, or split there at inserted junctions:
     // each of its vertices is a union vertex, and the union's edges stay on its segments
     let vertices: std::collections::HashSet<(u64, u64)> =
