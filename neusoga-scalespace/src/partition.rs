@@ -400,8 +400,8 @@ fn check_input(labels: ArrayView2<u32>, opts: &GeometryOptions) -> Result<(), Ge
 /// A pixel corner (a junction), in integer coordinates.
 type Corner = (i64, i64);
 
-/// The vertex of each junction in a ring.
-type JunctionAt = HashMap<Corner, usize>;
+/// The vertex of each visit (junction, contour, traced point before it) in a ring.
+type VisitAt = HashMap<(Corner, usize, usize), usize>;
 
 /// The new places of moved junctions.
 type Moved = HashMap<Corner, Point2<f64>>;
@@ -457,30 +457,61 @@ fn outline_from(
         let (contour, _) = *contour_of.get(&half_key(*probe))?;
         arc_ring[i] = Some(ring_of[contour]?);
     }
-    // the junctions on each ring, projected onto it and inserted as vertices
-    let mut on_ring: Vec<Vec<Point2<f64>>> = vec![Vec::new(); whole.rings.len()];
+    let along = along?;
+    // A visit of a ring at a junction: the contour and the index of its traced point just
+    // before the junction (a ring passes a corner where two pieces of a component touch
+    // diagonally twice, each visit on its own side of the corner). Both arcs that meet at a
+    // visit name it alike; its place on the ring is the projection of the traced chord's
+    // middle across the junction.
+    let visit = |a: &Arc, at_start: bool| -> Option<(Corner, usize, usize)> {
+        let (j, m) = if at_start {
+            (a.points.first()?, a.points.get(1)?)
+        } else {
+            (
+                a.points.last()?,
+                a.points.get(a.points.len().checked_sub(2)?)?,
+            )
+        };
+        let (k, im) = *contour_of.get(&half_key(*m))?;
+        let n = whole.contours[k].points.len();
+        // the traced point just before the junction in contour order
+        let before = if at_start == along {
+            (im + n - 1) % n
+        } else {
+            im
+        };
+        Some(((j.x.round() as i64, j.y.round() as i64), k, before))
+    };
+    let mut visits: Vec<Vec<(Corner, usize, usize)>> = vec![Vec::new(); whole.rings.len()];
+    let mut ends = vec![None; network.arcs.len()];
     for (i, a) in network.arcs.iter().enumerate() {
         if let (Some(r), false) = (arc_ring[i], a.closed) {
-            for end in [a.points.first()?, a.points.last()?] {
-                if !on_ring[r].contains(end) {
-                    on_ring[r].push(*end);
+            let pair = (visit(a, true)?, visit(a, false)?);
+            for v in [pair.0, pair.1] {
+                if !visits[r].contains(&v) {
+                    visits[r].push(v);
                 }
             }
+            ends[i] = Some(pair);
         }
     }
     let mut moved = HashMap::new();
-    // per ring: the ring with the junctions inserted, and each junction's vertex
-    let mut rings: Vec<(Vec<Point2<f64>>, JunctionAt)> = Vec::new();
-    for (r, junctions) in on_ring.iter().enumerate() {
-        let (ring, index) = insert_projections(&whole.rings[r], junctions);
-        for (j, &k) in junctions.iter().zip(&index) {
-            moved.insert((j.x.round() as i64, j.y.round() as i64), ring[k]);
-        }
-        let at = junctions
+    // per ring: the ring with the visits inserted, and each visit's vertex
+    let mut rings: Vec<(Vec<Point2<f64>>, VisitAt)> = Vec::new();
+    for (r, vs) in visits.iter().enumerate() {
+        let hints: Vec<Point2<f64>> = vs
             .iter()
-            .zip(index)
-            .map(|(j, k)| ((j.x.round() as i64, j.y.round() as i64), k))
+            .map(|&(_, k, before)| {
+                let pts = &whole.contours[k].points;
+                let (p, q) = (pts[before], pts[(before + 1) % pts.len()]);
+                Point2::new(0.5 * (p.x + q.x), 0.5 * (p.y + q.y))
+            })
             .collect();
+        let (ring, index) = insert_projections(&whole.rings[r], &hints);
+        for (v, &k) in vs.iter().zip(&index) {
+            moved.entry(v.0).or_insert(ring[k]);
+        }
+        let at = vs.iter().copied().zip(index).collect();
         rings.push((ring, at));
     }
     let mut fixed = vec![None; network.arcs.len()];
@@ -488,15 +519,12 @@ fn outline_from(
         let Some(r) = arc_ring[i] else { continue };
         let rep = &whole.reports[r];
         let (ring, at) = &rings[r];
-        let piece = if a.closed {
-            oriented_like(ring.clone(), &a.points)
-        } else {
-            let key = |p: &Point2<f64>| (p.x.round() as i64, p.y.round() as i64);
-            let (from, to) = (
-                *at.get(&key(a.points.first()?))?,
-                *at.get(&key(a.points.last()?))?,
-            );
-            ring_piece(ring, from, to, along?, a.points.first() == a.points.last())
+        let piece = match ends[i] {
+            None => oriented_like(ring.clone(), &a.points),
+            Some((start, end)) => {
+                let (from, to) = (*at.get(&start)?, *at.get(&end)?);
+                ring_piece(ring, from, to, along, start == end)
+            }
         };
         fixed[i] = Some((piece, rep.max_deviation, rep.source));
     }
