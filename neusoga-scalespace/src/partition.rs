@@ -906,9 +906,19 @@ fn assemble(
         let mut raw = Vec::new();
         let mut contour_points = 0;
         let mut dev = 0.0f64;
-        for &(j, r) in &seq {
+        for (s, &(j, r)) in seq.iter().enumerate() {
             let c: Vec<Point2<f64>> = directed(&ctrl[j], r).collect();
-            pts.extend_from_slice(&c[..c.len().saturating_sub(1)]);
+            // the piece's end is the next piece's start, except where a ring passes a junction
+            // on two visits placed apart (`abstract_partition_within`): then both are kept,
+            // and the step between them is matched by one back elsewhere on the ring
+            let (nj, nr) = seq[(s + 1) % seq.len()];
+            let next_first = if nr {
+                ctrl[nj].last()
+            } else {
+                ctrl[nj].first()
+            };
+            let keep_end = c.len() > 1 && c.last() != next_first;
+            pts.extend_from_slice(&c[..c.len() - usize::from(!keep_end && !c.is_empty())]);
             let rr: Vec<Point2<f64>> = directed(&net.arcs[j].points, r).collect();
             raw.extend_from_slice(&rr[..rr.len().saturating_sub(1)]);
             contour_points += net.arcs[j].points.len().saturating_sub(2);
