@@ -526,6 +526,18 @@ fn fill_unclaimed(
     }
 }
 
+/// 8-connected components of `mask`: a label per pixel, 0 outside, `1..=n` inside.
+pub(crate) fn components8(mask: ArrayView2<'_, bool>) -> Array2<u32> {
+    let (rows, cols) = mask.dim();
+    let inside: Vec<u32> = mask.iter().map(|&b| u32::from(b)).collect();
+    let (piece, _) = pieces(&inside, rows, cols);
+    let labels = piece
+        .into_iter()
+        .map(|p| if p == usize::MAX { 0 } else { p as u32 + 1 })
+        .collect();
+    Array2::from_shape_vec((rows, cols), labels).unwrap_or_else(|_| Array2::zeros((rows, cols)))
+}
+
 /// 8-connected pieces of equal label: a piece index per pixel (`usize::MAX` outside) and each
 /// piece's (label, area).
 fn pieces(labels: &[u32], rows: usize, cols: usize) -> (Vec<usize>, Vec<(u32, usize)>) {

@@ -636,7 +636,7 @@ impl SamSegmenter {
     ) -> Result<Vec<Claim>, PerceptError> {
         let (rows, cols) = scene.size();
         let cores = scene.positive;
-        let (component, _) = components8(scene.mask);
+        let component = crate::partition::components8(scene.mask);
         let at = |p: &Prompt| p.pixel(rows, cols).filter(|&(r, c)| scene.mask[[r, c]]);
         let mut order: Vec<usize> = (0..cores.len())
             .filter(|&i| at(&cores[i]).is_some())
@@ -722,35 +722,6 @@ fn inside_share(answer: &Array2<bool>, mask: ArrayView2<'_, bool>) -> f32 {
     } else {
         inside as f32 / n as f32
     }
-}
-
-/// 8-connected components of `mask`: a label per pixel (0 outside, `1..=n`) and `n`.
-fn components8(mask: ArrayView2<'_, bool>) -> (Array2<u32>, u32) {
-    let (rows, cols) = mask.dim();
-    let mut label = Array2::<u32>::zeros((rows, cols));
-    let mut n = 0;
-    let mut stack = Vec::new();
-    for r0 in 0..rows {
-        for c0 in 0..cols {
-            if !mask[[r0, c0]] || label[[r0, c0]] != 0 {
-                continue;
-            }
-            n += 1;
-            label[[r0, c0]] = n;
-            stack.push((r0, c0));
-            while let Some((r, c)) = stack.pop() {
-                for rr in r.saturating_sub(1)..(r + 2).min(rows) {
-                    for cc in c.saturating_sub(1)..(c + 2).min(cols) {
-                        if mask[[rr, cc]] && label[[rr, cc]] == 0 {
-                            label[[rr, cc]] = n;
-                            stack.push((rr, cc));
-                        }
-                    }
-                }
-            }
-        }
-    }
-    (label, n)
 }
 
 /// In [`PromptMode::Objects`], a point's answer that holds this share of what is left of its
