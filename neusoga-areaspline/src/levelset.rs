@@ -1,7 +1,7 @@
 //! The boundary curve `{value = level}`: marching squares on a raster, then Newton projection
 //! with the analytic gradient.
 
-use crate::{Field, Grid, SplineError};
+use crate::{Field, Grid, Rings, SplineError};
 use nalgebra::Point2;
 use ndarray::Array2;
 use std::collections::HashMap;
@@ -57,7 +57,7 @@ pub fn level_set<F: Field + Sync + ?Sized>(
     raster: &Array2<f64>,
     grid: &Grid,
     level: f64,
-) -> Result<Vec<Vec<Point2<f64>>>, SplineError> {
+) -> Result<Rings, SplineError> {
     level_set_with(field, raster, grid, level, &LevelSetOptions::default())
 }
 
@@ -79,7 +79,7 @@ pub fn level_set_with<F: Field + Sync + ?Sized>(
     grid: &Grid,
     level: f64,
     opts: &LevelSetOptions,
-) -> Result<Vec<Vec<Point2<f64>>>, SplineError> {
+) -> Result<Rings, SplineError> {
     grid.validate()?;
     if raster.dim() != (grid.rows, grid.cols) {
         return Err(grid.error("the raster's shape does not match the grid"));

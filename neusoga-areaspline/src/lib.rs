@@ -101,6 +101,7 @@ mod levelset;
 mod model;
 mod spline;
 pub mod svg;
+mod traced;
 
 pub use compose::{
     RIntersection, RUnion, SmoothDifference, SmoothIntersection, SmoothUnion, Smoothing,
@@ -113,3 +114,11 @@ pub use levelset::{level_set, level_set_with, LevelSetOptions};
 pub use model::{Composition, Frame, ImageSize, Model, ModelField, ModelPart, MODEL_FORMAT};
 pub use spline::{sample_field, shoelace, AreaSpline, RasterStats};
 pub use svg::{to_svg, to_svg_with, write_svg, SvgStyle};
+pub use traced::{traced_level_mask, traced_level_mask_with, TRACED_TIE};
+
+/// A closed polygon: its vertices in order, the last one joined to the first.
+pub type Ring = Vec<nalgebra::Point2<f64>>;
+
+/// The rings of one region: outer rings with a positive shoelace area, holes with a negative
+/// one (DESIGN §3).
+pub type Rings = Vec<Ring>;

@@ -2,7 +2,7 @@
 
 use crate::compose::{BinOp, Smoothing};
 use crate::levelset::level_set;
-use crate::{AreaSpline, Field, Grid, Kernel, SplineError};
+use crate::{AreaSpline, Field, Grid, Kernel, Rings, SplineError};
 use nalgebra::{Matrix2, Point2, Vector2};
 use ndarray::Array2;
 use serde_json::{json, Map, Value};
@@ -81,7 +81,7 @@ pub struct ModelPart {
     /// The part's id.
     pub id: u64,
     /// Its rings (outer positive, holes negative shoelace area).
-    pub rings: Vec<Vec<Point2<f64>>>,
+    pub rings: Rings,
 }
 
 /// The symbolic model: kernel, level, composition, optional image size and frame, parts.
@@ -421,7 +421,7 @@ impl Model {
     }
 
     /// The boundary `{G = level}` traced on `grid` ([`crate::level_set`]).
-    pub fn boundary(&self, grid: &Grid) -> Result<Vec<Vec<Point2<f64>>>, SplineError> {
+    pub fn boundary(&self, grid: &Grid) -> Result<Rings, SplineError> {
         let f = self.field()?;
         let raster = f.sample(grid)?;
         level_set(&f, &raster, grid, self.level)

@@ -1,7 +1,7 @@
 //! The area spline `G_P = χ_P * K`, evaluated exactly edge by edge (Green's theorem).
 
 use crate::kernel::{Bspline1, MAX_DEGREE};
-use crate::{Field, Grid, Kernel, SplineError};
+use crate::{Field, Grid, Kernel, Rings, SplineError};
 use nalgebra::{Matrix2, Point2, Vector2};
 use ndarray::Array2;
 use std::cmp::Ordering;
@@ -649,7 +649,7 @@ impl RasterStats {
 #[derive(Debug, Clone)]
 pub struct AreaSpline {
     kernel: Kernel,
-    rings: Vec<Vec<Point2<f64>>>,
+    rings: Rings,
     edges: Vec<Edge>,
     /// Built on the first point evaluation (rasters and masks do not need it).
     index: std::sync::OnceLock<PointIndex>,
@@ -731,7 +731,7 @@ impl AreaSpline {
     /// Consecutive repeated vertices (and a repeated first vertex at the end) are dropped.
     /// Errors: a ring with fewer than three distinct vertices, a non-finite coordinate, or a
     /// zero area (`|A| ≤ 10⁻¹² · diagonal²`). An empty ring list gives `G ≡ 0`.
-    pub fn new(rings: Vec<Vec<Point2<f64>>>, kernel: Kernel) -> Result<AreaSpline, SplineError> {
+    pub fn new(rings: Rings, kernel: Kernel) -> Result<AreaSpline, SplineError> {
         let mut clean = Vec::with_capacity(rings.len());
         for (i, r) in rings.iter().enumerate() {
             clean.push(clean_ring(i, r)?);
@@ -747,7 +747,7 @@ impl AreaSpline {
         Ok(AreaSpline::from_parts(kernel, clean, merge_edges(raw)))
     }
 
-    fn from_parts(kernel: Kernel, rings: Vec<Vec<Point2<f64>>>, edges: Vec<Edge>) -> AreaSpline {
+    fn from_parts(kernel: Kernel, rings: Rings, edges: Vec<Edge>) -> AreaSpline {
         // Area and centroid from the merged edge multiset, relative to a reference point.
         let (area, centroid) = if edges.is_empty() {
             (0.0, None)

@@ -339,6 +339,32 @@ pub fn distance_transform_with(
     Ok(drive(mask, p, opts.parallel, 0.0f32, core::DistSink, |v| v))
 }
 
+/// The distances of an object mask, finite wherever there is an object: as
+/// [`distance_transform_with`], except that a mask without any background pixel (the object
+/// fills the array) is measured to the outside of the array, as if `outside_is_background`
+/// were set: the array's border is then the object's boundary. The one rule the pipeline's
+/// stage E and the topology's cores share.
+///
+/// ```
+/// use ndarray::Array2;
+/// let full = Array2::from_elem((3, 5), true);
+/// let d = neusoga_edt::object_distance_transform(full.view(), &Default::default())?;
+/// assert_eq!(d[[1, 2]], 2.0); // to the outside above and below
+/// # Ok::<(), neusoga_edt::EdtError>(())
+/// ```
+///
+/// # Errors
+/// [`EdtError::InvalidSpacing`] when a spacing component is ≤ 0, NaN or infinite.
+pub fn object_distance_transform(
+    mask: ArrayView2<'_, bool>,
+    opts: &EdtOptions,
+) -> Result<Array2<f32>, EdtError> {
+    // `any` stops at the first background pixel
+    let no_background = !mask.iter().any(|&b| !b);
+    let opts = opts.with_outside_is_background(opts.outside_is_background || no_background);
+    distance_transform_with(mask, &opts)
+}
+
 /// Squared Euclidean distances as `f64`; with unit spacing these are exact integers
 /// (`+∞` where there is no background at all).
 ///

@@ -527,6 +527,7 @@ fn fill_unclaimed(
 }
 
 /// 8-connected components of `mask`: a label per pixel, 0 outside, `1..=n` inside.
+#[cfg(feature = "sam")]
 pub(crate) fn components8(mask: ArrayView2<'_, bool>) -> Array2<u32> {
     let (rows, cols) = mask.dim();
     let inside: Vec<u32> = mask.iter().map(|&b| u32::from(b)).collect();

@@ -12,6 +12,7 @@
 
 pub mod artifacts;
 pub mod canvas;
+mod check;
 pub mod cli;
 pub mod commands;
 pub mod demo;
@@ -20,8 +21,7 @@ pub mod observe;
 pub mod output;
 pub mod pipeline;
 pub mod render;
-mod traced;
+mod schedule;
+mod stages;
 
-pub use pipeline::{
-    Abstraction, CompositionMode, Overlap, Pipeline, PipelineError, PipelineOptions, Preset,
-};
+pub use pipeline::{Abstraction, Overlap, Pipeline, PipelineError, PipelineOptions, Preset};

@@ -110,7 +110,7 @@ pub struct Report {
     /// The kernel and why.
     pub kernel: KernelChoice,
     /// Features of the observation lost in the model, with reasons.
-    pub lost: Vec<String>,
+    pub lost: Vec<pipeline::LostFeature>,
     /// Milliseconds per stage.
     pub timings_ms: Timings,
 }

@@ -4,6 +4,7 @@
 //! and a segmenter that claims to keep the mask but does not must still be honoured.
 
 use neusoga_percept::{IdentitySegmenter, Part, PerceptError, Scene, Segmentation, Segmenter};
+use neusoga_pipeline::pipeline::RadiusOrigin;
 use neusoga_pipeline::{demo, Pipeline, PipelineOptions};
 
 /// The identity, without the claim (so the pipeline runs the stages in order).
@@ -84,11 +85,15 @@ fn early_geometry_equals_the_sequential_one() {
         }
     }
     assert!(
-        reasons.iter().any(|r| r.starts_with("error budget")),
+        reasons
+            .iter()
+            .any(|r| matches!(r.origin, RadiusOrigin::ErrorBudget { .. })),
         "{reasons:?}"
     );
     assert!(
-        reasons.iter().any(|r| r.starts_with("feature size")),
+        reasons
+            .iter()
+            .any(|r| matches!(r.origin, RadiusOrigin::FeatureSize { .. })),
         "{reasons:?}"
     );
     assert!(longest_search > 2, "{longest_search}");

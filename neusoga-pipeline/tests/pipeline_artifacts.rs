@@ -1,13 +1,14 @@
 //! The files of a run: model.json reproduces field.npy, .npy headers are valid, model.svg is
 //! well-formed XML, and with the part decomposition the parts' fields sum to the union's field.
 
+use neusoga_areaspline::Composition;
 use neusoga_areaspline::Model;
 use neusoga_areaspline::{AreaSpline, Grid};
 use neusoga_pipeline::artifacts::{parse_npy_header, read_npy_f32, read_npy_f64};
 use neusoga_pipeline::demo;
 use neusoga_pipeline::output::{world_model, OutputOptions, RunFiles};
 use neusoga_pipeline::pipeline::PartsGeometry;
-use neusoga_pipeline::{CompositionMode, Pipeline, PipelineOptions};
+use neusoga_pipeline::{Pipeline, PipelineOptions};
 
 /// A minimal XML well-formedness check: balanced, properly nested tags, quoted attributes, one
 /// root element.
@@ -219,7 +220,7 @@ fn partition_fields_sum_to_the_union_field() {
             eprintln!("{}: one part only", o.source);
             continue;
         };
-        assert_eq!(a.composition, CompositionMode::Sum);
+        assert_eq!(a.composition, Composition::Sum);
         assert!(a.part_rings.len() >= 2);
         let (rows, cols) = o.mask.dim();
         let grid = Grid::pixel_centers(cols, rows);

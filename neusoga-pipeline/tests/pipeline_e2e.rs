@@ -208,11 +208,7 @@ fn traced_fallback_keeps_the_topology() {
         .unwrap();
     let m = a.metrics.as_ref().unwrap();
     assert_eq!(m.betti_model, m.betti_observation);
-    assert!(
-        a.kernel.reason.contains("traced contour"),
-        "{}",
-        a.kernel.reason
-    );
+    assert!(a.kernel.reason.traced.is_some(), "{}", a.kernel.reason);
     assert_eq!(a.parameters.geometry.keep_traced_area, f64::MAX);
     // the traced polygons reproduce the mask at the pixel centres
     assert!(m.iou > 0.999, "iou {}", m.iou);
@@ -309,7 +305,11 @@ fn a_thin_spike_is_kept_by_the_boundary_check() {
     assert!(h < 2.5, "hausdorff {h}");
     assert!(with.kernel.radius < without.kernel.radius);
     assert!(
-        with.kernel.reason.contains("boundary check"),
+        with.kernel
+            .reason
+            .search
+            .as_ref()
+            .is_some_and(|s| s.boundary_reach.is_some()),
         "{}",
         with.kernel.reason
     );
@@ -331,9 +331,13 @@ fn a_thin_spike_is_kept_by_the_boundary_check() {
     .unwrap();
     let lost = floor.metrics.unwrap().lost;
     assert!(
-        lost.iter().any(
-            |l| l.starts_with("boundary: pixel") && l.contains("on the observation's boundary")
-        ),
+        lost.iter().any(|l| matches!(
+            l,
+            neusoga_pipeline::pipeline::LostFeature::FarBoundary {
+                on_observation: true,
+                ..
+            }
+        ) && l.to_string().contains("on the observation's boundary")),
         "{lost:?}"
     );
 }
@@ -357,12 +361,12 @@ fn a_given_radius_too_large_is_reduced_and_the_reason_says_so() {
     .unwrap();
     let k = &a.kernel;
     assert!(k.radius < 40.0 && k.tried.len() > 1, "{k:?}");
+    let reason = k.reason.to_string();
     assert!(
-        k.reason.starts_with("given: R = 40;")
-            && k.reason.contains("tried")
-            && k.reason.contains("chose R"),
-        "{}",
-        k.reason
+        reason.starts_with("given: R = 40;")
+            && reason.contains("tried")
+            && reason.contains("chose R"),
+        "{reason}"
     );
     assert_eq!(a.metrics.unwrap().betti_model, a.topology.betti);
 }

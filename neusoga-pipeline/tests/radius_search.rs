@@ -5,10 +5,11 @@
 //! Needs `../shared/data` (skips with a message without it).
 
 use nalgebra::Point2;
+use neusoga_areaspline::Composition;
 use neusoga_areaspline::{Grid, Kernel};
 use neusoga_pipeline::observe::{self, ObserveOptions, View};
 use neusoga_pipeline::pipeline::build_model;
-use neusoga_pipeline::{metrics, CompositionMode, Pipeline, PipelineOptions};
+use neusoga_pipeline::{metrics, Pipeline, PipelineOptions};
 use neusoga_topo::betti_numbers;
 
 mod common;
@@ -21,7 +22,7 @@ type Rings = Vec<Vec<Vec<Point2<f64>>>>;
 fn passes(mask: &ndarray::Array2<bool>, rings: &Rings, r: f64, opts: &PipelineOptions) -> bool {
     let (rows, cols) = mask.dim();
     let kernel = Kernel::from_radius(opts.degree, r).unwrap();
-    let model = build_model(rings, &kernel, CompositionMode::Sum, cols, rows, None);
+    let model = build_model(rings, &kernel, Composition::Sum, cols, rows, None);
     let g = model.field().unwrap();
     let m = g
         .sample_mask(&Grid::pixel_centers(cols, rows), 0.5)
@@ -122,7 +123,7 @@ fn the_search_agrees_with_the_plain_ladder_in_fewer_syntheses() {
         let mut pass =
             |i: usize| *memo[i].get_or_insert_with(|| passes(mask, &fitted, radii[i], &opts));
         let (chosen, old_count) = old_search(&mut pass, radii.len());
-        let traced = k.reason.contains("traced contour");
+        let traced = k.reason.traced.is_some();
         eprintln!(
             "{name}: tried {:?}, chose {} (traced: {traced}); the plain search: {:?} in {old_count}",
             k.tried,

@@ -19,7 +19,8 @@
 //!   foreground component enclosing it. A component lying inside a hole (a ring inside the hole
 //!   of a ring) records that hole as [`Component::enclosing_hole`].
 //! - A mask without any background pixel has an infinite EDT (SciPy semantics); its cores are
-//!   then measured to the outside of the image (`outside_is_background`), so radii stay finite.
+//!   then measured by [`neusoga_edt::object_distance_transform`] (to the outside of the image),
+//!   so radii stay finite.
 //! - Output order is deterministic: components and holes in raster order of their first pixel;
 //!   cores by component, then radius (largest first), then raster order; voids in hole order.
 //!
@@ -384,11 +385,8 @@ fn cores_with(
     let replaced;
     let mut edt = edt;
     if largest(&peaks).is_infinite() {
-        let opts = neusoga_edt::EdtOptions {
-            outside_is_background: true,
-            ..neusoga_edt::EdtOptions::default()
-        };
-        if let Ok(d) = neusoga_edt::distance_transform_with(mask, &opts) {
+        let opts = neusoga_edt::EdtOptions::DEFAULT;
+        if let Ok(d) = neusoga_edt::object_distance_transform(mask, &opts) {
             replaced = d;
             edt = replaced.view();
             peaks = local_maxima(edt, 0.0);

@@ -11,7 +11,7 @@
 //! simple when it is flipped ([`MaskDifference::deformation`]). That answers "same Betti
 //! numbers?" in time proportional to the differences instead of a scan of the whole mask.
 
-use crate::Connectivity;
+use crate::{Betti, Connectivity};
 use ndarray::{ArrayView2, CowArray, Ix2};
 use std::sync::OnceLock;
 
@@ -227,6 +227,40 @@ impl<'a> MaskDifference<'a> {
                 simple: false,
                 euler_change: 0,
             },
+        }
+    }
+
+    /// Whether the second mask `after` (the one compared) has the Betti numbers `target`,
+    /// given the first mask's `before`: from the differing pixels alone when they flip one at
+    /// a time, each simple (then its Betti numbers are `before`), or when the Euler number
+    /// they change already differs from the target's; only otherwise is `after` labelled
+    /// ([`crate::betti_numbers`]).
+    ///
+    /// ```
+    /// use ndarray::Array2;
+    /// use neusoga_topo::{betti_numbers, Connectivity, MaskDifference};
+    /// let a = Array2::from_shape_fn((9, 9), |(r, c)| (1..8).contains(&r) && (1..8).contains(&c));
+    /// let mut b = a.clone();
+    /// b[[4, 4]] = false; // a hole
+    /// let (conn, before) = (Connectivity::Eight, betti_numbers(a.view(), Connectivity::Eight));
+    /// let d = MaskDifference::new(a.view(), b.view(), 10).unwrap();
+    /// assert!(!d.has_betti(b.view(), conn, before, before));
+    /// assert!(d.has_betti(b.view(), conn, before, betti_numbers(b.view(), conn)));
+    /// ```
+    pub fn has_betti(
+        &self,
+        after: ArrayView2<'_, bool>,
+        conn: Connectivity,
+        before: Betti,
+        target: Betti,
+    ) -> bool {
+        let f = self.deformation(conn);
+        if f.simple {
+            before == target
+        } else if before.euler() + f.euler_change != target.euler() {
+            false // the Euler number b0 − b1 already differs from the target's
+        } else {
+            crate::betti_numbers(after, conn) == target
         }
     }
 }

@@ -1,7 +1,8 @@
-//! `{G ≥ 1/2}` at the pixel centres for stage G's traced rings, by convolution of the pixel
-//! region instead of per-edge evaluation (the Betti check's traced fallback, `pipeline.rs`).
+//! `{G ≥ 1/2}` at the pixel centres of the area spline of a mask's traced rings, by
+//! convolution of the pixel region instead of per-edge evaluation ([`traced_level_mask`]; the
+//! pipeline's Betti check uses it for its traced fallback).
 //!
-//! A traced ring ([`neusoga_scalespace::trace`]) joins the mid-points of the boundary pixel
+//! A traced ring (`neusoga_scalespace::trace`) joins the mid-points of the boundary pixel
 //! edges, cutting every pixel corner where the boundary turns. The region the traced rings of a
 //! mask bound is therefore the union of its pixel squares, less a right triangle with legs 1/2
 //! in the foreground pixel at each convex corner (one foreground pixel among the four around
@@ -21,19 +22,18 @@
 //! per-edge evaluation's sums over every edge of each near pixel's window.
 //!
 //! The sums are rounded differently from the closed form's: a pixel whose `G` lies within
-//! [`TIE`] of 1/2 is not decided here (the caller evaluates the closed form instead).
+//! [`TRACED_TIE`] of 1/2 is not decided here (the caller evaluates the closed form instead).
 
+use crate::{AreaSpline, Grid, Kernel};
 use nalgebra::Point2;
 use ndarray::Array2;
-use neusoga_areaspline::{AreaSpline, Grid, Kernel};
-use rayon::prelude::*;
 
 /// The largest `n = ⌊R + 1/2⌋` handled (R < 6.5 px); larger kernels are left to the closed form.
 const MAX_REACH: usize = 6;
 
 /// A pixel with `|G − 1/2|` at most this is left undecided (far above the rounding of either
 /// evaluation, ≈ 10⁻¹⁵, and far below any margin the Betti check relies on).
-pub(crate) const TIE: f64 = 1e-9;
+pub const TRACED_TIE: f64 = 1e-9;
 
 /// Rows per parallel task.
 const BAND: usize = 64;
@@ -47,9 +47,9 @@ const QUADRANTS: [(i8, i8); 4] = [(-1, -1), (1, -1), (-1, 1), (1, 1)];
 /// else four; the outside of the image is background), with every exactly collinear point
 /// kept or removed alike (the same region).
 ///
-/// `None` when a pixel's `G` is within [`TIE`] of 1/2 or when `R ≥ 6.5` px: the caller then
+/// `None` when a pixel's `G` is within [`TRACED_TIE`] of 1/2 or when `R ≥ 6.5` px: the caller then
 /// samples the closed form.
-pub(crate) fn traced_level_mask(
+pub fn traced_level_mask(
     mask: &Array2<bool>,
     eight: bool,
     kernel: &Kernel,
@@ -59,7 +59,7 @@ pub(crate) fn traced_level_mask(
 
 /// [`traced_level_mask`], calling `seen(row, col, G)` at every pixel it computes (the others
 /// have `G` equal to the mask, 0 or 1).
-pub(crate) fn traced_level_mask_with<F>(
+pub fn traced_level_mask_with<F>(
     mask: &Array2<bool>,
     eight: bool,
     kernel: &Kernel,
@@ -78,9 +78,19 @@ where
     let src = standard.as_slice()?;
     let plan = Plan::new(src, rows, cols, n, eight, kernel)?;
     let mut out = src.to_vec();
-    out.par_chunks_mut(BAND * cols)
+    let band = |(b, chunk): (usize, &mut [bool])| plan.band(b * BAND, chunk, seen);
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        out.par_chunks_mut(BAND * cols)
+            .enumerate()
+            .map(band)
+            .collect::<Option<()>>()?;
+    }
+    #[cfg(not(feature = "parallel"))]
+    out.chunks_mut(BAND * cols)
         .enumerate()
-        .map(|(b, chunk)| plan.band(b * BAND, chunk, seen))
+        .map(band)
         .collect::<Option<()>>()?;
     Array2::from_shape_vec((rows, cols), out).ok()
 }
@@ -124,8 +134,16 @@ impl<'a> Plan<'a> {
     ) -> Option<Plan<'a>> {
         let words = cols / 64 + 3;
         let mut bits = vec![0u64; rows * words];
-        bits.par_chunks_mut(words)
-            .zip(src.par_chunks(cols))
+        #[cfg(feature = "parallel")]
+        {
+            use rayon::prelude::*;
+            bits.par_chunks_mut(words)
+                .zip(src.par_chunks(cols))
+                .for_each(|(dst, row)| pack_row(row, dst));
+        }
+        #[cfg(not(feature = "parallel"))]
+        bits.chunks_mut(words)
+            .zip(src.chunks(cols))
             .for_each(|(dst, row)| pack_row(row, dst));
         let w = (0..=2 * n)
             .map(|k| {
@@ -359,7 +377,7 @@ impl<'a> Plan<'a> {
                 g += wj * vj;
             }
             seen(r, c, g);
-            if (g - 0.5).abs() <= TIE {
+            if (g - 0.5).abs() <= TRACED_TIE {
                 return None;
             }
             orow[c] = g >= 0.5;
@@ -535,7 +553,7 @@ mod tests {
                         prop_assert_eq!(m[idx], gv >= 0.5, "pixel {:?}: G = {}", idx, gv);
                     }
                 }
-                None => prop_assert!(g.iter().any(|&v| (v - 0.5).abs() <= 2.0 * TIE)),
+                None => prop_assert!(g.iter().any(|&v| (v - 0.5).abs() <= 2.0 * TRACED_TIE)),
             }
         }
     }

@@ -1,0 +1,168 @@
+//! Stage S as a whole: the Betti check's radius search over the fitted control polygons and,
+//! in the error-bounded mode when no radius keeps the topology with them, over the traced
+//! contours (every ring kept as traced: the same polygon, whose pixel centres stay inside at
+//! R ≤ 1/2 px).
+
+use std::time::Instant;
+
+use neusoga_areaspline::Grid;
+use neusoga_percept::Segmentation;
+use neusoga_scalespace::GeometryOptions;
+use neusoga_topo::Topology;
+
+use super::geometry::{refit_traced, Geometry};
+use super::ms;
+use super::radius::{ladder, RadiusPlan, RadiusSearch, TracedFallback};
+use super::synthesis::{Synthesis, Synthesiser, TracedRegion};
+use crate::check::Check;
+use crate::observe::Observation;
+use crate::{PipelineError, PipelineOptions, Preset};
+
+/// What stage S works on besides the geometry.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct SymbolInputs<'a> {
+    /// The pipeline's options.
+    pub(crate) options: &'a PipelineOptions,
+    /// The observation.
+    pub(crate) obs: &'a Observation,
+    /// Its topology.
+    pub(crate) topology: &'a Topology,
+    /// The parts (for the traced geometry of a partition).
+    pub(crate) segmentation: &'a Segmentation,
+    /// Whether the parts are the mask as one part.
+    pub(crate) is_mask: bool,
+    /// The pixel centres.
+    pub(crate) grid: &'a Grid,
+    /// The radii to search.
+    pub(crate) plan: &'a RadiusPlan,
+    /// Stage G's options.
+    pub(crate) geometry_options: &'a GeometryOptions,
+}
+
+/// What stage S gives.
+#[derive(Debug)]
+pub(crate) struct Symbol {
+    /// The synthesis chosen.
+    pub(crate) synthesis: Synthesis,
+    /// The geometry it was made of (the traced one after the fallback).
+    pub(crate) geometry: Geometry,
+    /// Stage G's options of the traced geometry, when the fallback was taken.
+    pub(crate) traced_options: Option<GeometryOptions>,
+    /// The radii tried, in order.
+    pub(crate) tried: Vec<f64>,
+    /// Why the traced contours were taken, when they were.
+    pub(crate) traced: Option<TracedFallback>,
+    /// The time of the traced geometry, ms (it counts as stage G).
+    pub(crate) refit_ms: f64,
+}
+
+/// Stage S: the search over the fitted control polygons (`first`: the synthesis at R₀ when it
+/// was computed beforehand), then the traced fallback when it applies and the fitted polygons
+/// fail at every radius.
+pub(crate) fn symbol(
+    inputs: &SymbolInputs<'_>,
+    geometry: Geometry,
+    first: Option<Synthesis>,
+) -> Result<Symbol, PipelineError> {
+    let (o, obs, plan) = (inputs.options, inputs.obs, inputs.plan);
+    let can_fall_back = o.betti_check && o.preset == Preset::ErrorBounded && o.geometry.is_none();
+    let observed = (inputs.topology.betti, inputs.topology.connectivity);
+    let mut tried = Vec::new();
+    let check = Check::new(o, obs, observed, &geometry.parts);
+    let fitted = Synthesiser {
+        options: o,
+        obs,
+        part_rings: &geometry.rings,
+        composition: geometry.composition,
+        grid: inputs.grid,
+        traced: None,
+    };
+    let (chosen, gave_up) = plan
+        .search(can_fall_back)
+        .run(&fitted, &check, &mut tried, first)?;
+    if chosen.passes || !can_fall_back {
+        return Ok(Symbol {
+            synthesis: chosen,
+            geometry,
+            traced_options: None,
+            tried,
+            traced: None,
+            refit_ms: 0.0,
+        });
+    }
+
+    let t = Instant::now();
+    let mut traced_options = *inputs.geometry_options;
+    traced_options.keep_traced_area = f64::MAX;
+    let traced = refit_traced(
+        &geometry,
+        inputs.segmentation,
+        (inputs.geometry_options, &traced_options),
+        o.overlap,
+        obs.mask.dim(),
+    )?;
+    let refit_ms = ms(t);
+    // Traced contours reproduce every pixel-scale hole, which fills once R exceeds about the
+    // hole's radius (a one-pixel hole: void radius 1, kept up to R ≈ 1.1): their search starts
+    // at most at the smallest void radius.
+    let (start, radii) = match o.radius {
+        None if plan.min_void < plan.initial => {
+            let start = plan.min_void.max(o.min_radius);
+            (Some(start), ladder(o, start))
+        }
+        _ => (None, plan.radii.clone()),
+    };
+    // one part of traced contours of the observation: {G ≥ 1/2} by convolution
+    let region = inputs
+        .is_mask
+        .then(|| {
+            TracedRegion::of(
+                &traced.parts,
+                &obs.mask,
+                geometry.composition,
+                &traced_options,
+            )
+        })
+        .flatten();
+    let traced_check = Check::new(o, obs, observed, &traced.parts);
+    let traced_synthesiser = Synthesiser {
+        part_rings: &traced.rings,
+        traced: region,
+        ..fitted
+    };
+    let search = RadiusSearch {
+        radii,
+        hint: None,
+        give_up: false,
+    };
+    let (by_traced, _) = search.run(&traced_synthesiser, &traced_check, &mut tried, None)?;
+    if by_traced.passes {
+        return Ok(Symbol {
+            synthesis: by_traced,
+            geometry: traced,
+            traced_options: Some(traced_options),
+            tried,
+            traced: Some(TracedFallback {
+                polygons_failed: gave_up,
+                start,
+            }),
+            refit_ms,
+        });
+    }
+    // as if the fitted search had gone on when it gave up: its floor loses the least
+    let synthesis = if gave_up {
+        let floor = plan.radii[plan.radii.len() - 1];
+        tried.push(floor);
+        fitted.synthesise(floor, &check)?
+    } else {
+        chosen
+    };
+    Ok(Symbol {
+        synthesis,
+        geometry,
+        traced_options: None,
+        tried,
+        traced: None,
+        refit_ms,
+    })
+}
