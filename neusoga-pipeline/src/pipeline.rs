@@ -131,7 +131,7 @@ pub use crate::stages::{
 
 use crate::observe::Observation;
 use crate::schedule::{self, EarlyGeometry, EarlyInputs};
-use crate::stages::geometry::{self, Geometry};
+use crate::stages::geometry::Geometry;
 use crate::stages::measure::Measured;
 use crate::stages::ms;
 use crate::stages::perception::Perception;
@@ -256,28 +256,13 @@ impl Pipeline {
         timings.segmentation = perception.ms;
 
         // G (the mask's, computed beside E and T, when the segmentation is the mask)
-        let t = Instant::now();
-        let (geometry, first, first_ms) = match (perception.is_mask, early, early_error) {
-            (true, _, Some(e)) => return Err(e.into()),
-            (true, Some((g, ms_g)), None) => {
-                timings.geometry = ms_g;
-                let (first, first_ms) = match first {
-                    Some((r, ms_s)) => (Some(r?), ms_s),
-                    None => (None, 0.0),
-                };
-                (g, first, first_ms)
-            }
-            _ => {
-                let g = geometry::abstract_parts(
-                    &perception.segmentation,
-                    &params.geometry,
-                    options.overlap,
-                    (rows, cols),
-                )?;
-                timings.geometry = ms(t);
-                (g, None, 0.0)
-            }
-        };
+        let (geometry, first, first_ms) = schedule::geometry(
+            (early, early_error, first),
+            &perception,
+            (&params.geometry, options.overlap),
+            (rows, cols),
+            &mut timings,
+        )?;
 
         // S, with the Betti check (the synthesis beside the segmentation counts here)
         let t = Instant::now();
@@ -326,29 +311,12 @@ impl Pipeline {
         };
         timings.field = ms(t);
 
-        let reason = KernelReason {
-            origin: plan.origin,
-            search: plan.summary(options, tried.len(), kernel.radius()),
-            traced,
-        };
-        let kernel_choice = KernelChoice {
-            degree: kernel.degree(),
-            h: kernel.h(),
-            radius: kernel.radius(),
-            sigma: kernel.sigma(),
-            radius_from_error: plan.origin.from_error(),
-            radius_from_features: plan.origin.from_features(),
-            initial_radius: plan.initial,
-            tried,
-            reason,
-        };
+        let kernel_choice = plan.choice(options, &kernel, tried, traced);
 
         // the boundary curve and the metrics
-        let mut boundary = Rings::new();
-        let mut metrics = None;
-        if options.metrics {
+        let (boundary, metrics) = if options.metrics {
             let t = Instant::now();
-            boundary = boundary_curve(&model, rows, cols)?;
+            let boundary = boundary_curve(&model, rows, cols)?;
             timings.level_set = ms(t);
             let t = Instant::now();
             let measured = Measured {
@@ -361,9 +329,12 @@ impl Pipeline {
                 radius: kernel.radius(),
                 reach: options.boundary_reach(),
             };
-            metrics = Some(measured.metrics());
+            let metrics = measured.metrics();
             timings.metrics = ms(t);
-        }
+            (boundary, Some(metrics))
+        } else {
+            (Rings::new(), None)
+        };
         timings.total = ms(t_run);
         let Perception {
             segmentation,

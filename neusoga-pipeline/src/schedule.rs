@@ -138,7 +138,7 @@ fn early_geometry(
 
 /// The first synthesis of the early geometry: its rendering checked, when it was made at
 /// `radius`, else the synthesis at `radius`. Its time, ms, with the rendering's.
-type FirstSynthesis = (Result<Synthesis, PipelineError>, f64);
+pub(crate) type FirstSynthesis = (Result<Synthesis, PipelineError>, f64);
 
 /// Stage P on this thread and, with `early` (the mask's geometry, and its rendering), the
 /// first synthesis at `radius` as a rayon task beside it.
@@ -180,6 +180,44 @@ pub(crate) fn perceive(
         perception::perceive(segmenter, (overlap, partitioner), obs, edt, topology)
     });
     (perception, first)
+}
+
+/// Stage G: the mask's geometry computed beside stages E and T, with the first synthesis
+/// computed beside stage P, when the segmentation is the mask as one part (its stage G error,
+/// if it had one, is then the run's); otherwise the parts' geometry, now. Timed into
+/// `timings.geometry`; returns the geometry, the first synthesis, and its time, ms.
+pub(crate) fn geometry(
+    (early, early_error, first): (
+        Option<(Geometry, f64)>,
+        Option<GeomError>,
+        Option<FirstSynthesis>,
+    ),
+    perception: &Perception,
+    (options, overlap): (&GeometryOptions, Overlap),
+    size: (usize, usize),
+    timings: &mut Timings,
+) -> Result<(Geometry, Option<Synthesis>, f64), PipelineError> {
+    let t = Instant::now();
+    match (perception.is_mask, early, early_error) {
+        (true, _, Some(e)) => Err(e.into()),
+        (true, Some((g, ms_g)), None) => {
+            timings.geometry = ms_g;
+            match first {
+                Some((r, ms_s)) => Ok((g, Some(r?), ms_s)),
+                None => Ok((g, None, 0.0)),
+            }
+        }
+        _ => {
+            let g = crate::stages::geometry::abstract_parts(
+                &perception.segmentation,
+                options,
+                overlap,
+                size,
+            )?;
+            timings.geometry = ms(t);
+            Ok((g, None, 0.0))
+        }
+    }
 }
 
 /// Whether every component that `contours` bound (an outer ring less the holes directly in

@@ -4,6 +4,7 @@
 
 use std::fmt;
 
+use neusoga_areaspline::Kernel;
 use neusoga_topo::Topology;
 use serde::{Serialize, Serializer};
 
@@ -428,5 +429,31 @@ impl RadiusPlan {
                 .then_some(self.min_void),
             chosen,
         })
+    }
+
+    /// The kernel chosen, with the radii `tried` and why (`traced`: the traced fallback, when
+    /// it was taken).
+    pub(crate) fn choice(
+        &self,
+        options: &PipelineOptions,
+        kernel: &Kernel,
+        tried: Vec<f64>,
+        traced: Option<TracedFallback>,
+    ) -> KernelChoice {
+        KernelChoice {
+            degree: kernel.degree(),
+            h: kernel.h(),
+            radius: kernel.radius(),
+            sigma: kernel.sigma(),
+            radius_from_error: self.origin.from_error(),
+            radius_from_features: self.origin.from_features(),
+            initial_radius: self.initial,
+            reason: KernelReason {
+                origin: self.origin,
+                search: self.summary(options, tried.len(), kernel.radius()),
+                traced,
+            },
+            tried,
+        }
     }
 }
