@@ -184,7 +184,6 @@ impl BinOp {
         ga * p[1] + gb * p[2]
     }
 
-    #[allow(clippy::too_many_arguments)]
     pub(crate) fn hessian(
         &self,
         a: f64,

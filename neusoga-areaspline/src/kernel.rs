@@ -98,7 +98,7 @@ pub(crate) fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
 }
 
 impl Bspline1 {
-    pub fn new(degree: usize, h: f64) -> Self {
+    pub(crate) fn new(degree: usize, h: f64) -> Self {
         let d = degree;
         let mut fact: i128 = 1;
         for i in 2..=d {
@@ -185,7 +185,7 @@ impl Bspline1 {
     /// [`Bspline1::b_in`] for a degree `D` known at compile time (`D == self.degree`): the
     /// same arithmetic in the same order, unrolled.
     #[inline(always)]
-    pub fn b_in_fixed<const D: usize>(&self, j: usize, s: f64) -> f64 {
+    pub(crate) fn b_in_fixed<const D: usize>(&self, j: usize, s: f64) -> f64 {
         let c = &self.coef_f[j];
         let u = self.local(j, s);
         let mut acc = c[D];
@@ -197,7 +197,7 @@ impl Bspline1 {
 
     /// [`Bspline1::c_in`] for a degree `D` known at compile time (`D == self.degree`).
     #[inline(always)]
-    pub fn c_in_fixed<const D: usize>(&self, j: usize, s: f64) -> f64 {
+    pub(crate) fn c_in_fixed<const D: usize>(&self, j: usize, s: f64) -> f64 {
         let c = &self.cdf_f[j];
         let u = self.local(j, s);
         let mut acc = c[D + 1];
@@ -209,13 +209,13 @@ impl Bspline1 {
 
     /// Knot `k_j = −R + j h`.
     #[inline]
-    pub fn knot(&self, j: usize) -> f64 {
+    pub(crate) fn knot(&self, j: usize) -> f64 {
         -self.radius + j as f64 * self.h
     }
 
     /// Index of the knot interval containing `s` (clamped to `0..=d`).
     #[inline]
-    pub fn piece(&self, s: f64) -> usize {
+    pub(crate) fn piece(&self, s: f64) -> usize {
         // ⌊t⌋ clamped to 0..=d without a libm `floor` (the baseline x86-64 target has no
         // rounding instruction): on [1, d) the truncating cast is the floor; NaN gives 0
         let t = (s + self.radius) * self.inv_h;
@@ -235,25 +235,25 @@ impl Bspline1 {
 
     /// `B(s)` using the polynomial of piece `j`.
     #[inline]
-    pub fn b_in(&self, j: usize, s: f64) -> f64 {
+    pub(crate) fn b_in(&self, j: usize, s: f64) -> f64 {
         horner(&self.coef[j], self.local(j, s)) * self.inv_h
     }
 
     /// `C(s)` using the polynomial of piece `j`.
     #[inline]
-    pub fn c_in(&self, j: usize, s: f64) -> f64 {
+    pub(crate) fn c_in(&self, j: usize, s: f64) -> f64 {
         self.cum[j] + horner(&self.cdf[j], self.local(j, s))
     }
 
     /// `B'(s)` using the polynomial of piece `j`.
     #[inline]
-    pub fn db_in(&self, j: usize, s: f64) -> f64 {
+    pub(crate) fn db_in(&self, j: usize, s: f64) -> f64 {
         horner(&self.dcoef[j], self.local(j, s)) * self.inv_h * self.inv_h
     }
 
     /// `B(s)`, zero outside `(−R, R)`.
     #[inline]
-    pub fn b(&self, s: f64) -> f64 {
+    pub(crate) fn b(&self, s: f64) -> f64 {
         if s <= -self.radius || s >= self.radius || s.is_nan() {
             0.0
         } else {
@@ -263,7 +263,7 @@ impl Bspline1 {
 
     /// `B'(s)` (the pointwise derivative; zero for degree 0).
     #[inline]
-    pub fn db(&self, s: f64) -> f64 {
+    pub(crate) fn db(&self, s: f64) -> f64 {
         if s <= -self.radius || s >= self.radius || s.is_nan() {
             0.0
         } else {
@@ -273,7 +273,7 @@ impl Bspline1 {
 
     /// `C(s) = ∫_{−∞}^s B`, exactly 0 at `s ≤ −R` and exactly 1 at `s ≥ R`.
     #[inline]
-    pub fn c(&self, s: f64) -> f64 {
+    pub(crate) fn c(&self, s: f64) -> f64 {
         if s <= -self.radius {
             0.0
         } else if s >= self.radius {
@@ -286,7 +286,7 @@ impl Bspline1 {
     /// [`Bspline1::c`] for a degree `D` known at compile time (`D == self.degree`; `D == 0`:
     /// any degree): the same arithmetic in the same order.
     #[inline(always)]
-    pub fn c_fixed<const D: usize>(&self, s: f64) -> f64 {
+    pub(crate) fn c_fixed<const D: usize>(&self, s: f64) -> f64 {
         if D == 0 {
             self.c(s)
         } else if s <= -self.radius {
@@ -300,7 +300,7 @@ impl Bspline1 {
 
     /// First moment `D(s) = ∫_{−∞}^s t B(t) dt` (zero outside `(−R, R)` by symmetry).
     #[inline]
-    pub fn moment(&self, s: f64) -> f64 {
+    pub(crate) fn moment(&self, s: f64) -> f64 {
         if s <= -self.radius || s >= self.radius {
             0.0
         } else {

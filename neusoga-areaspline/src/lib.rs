@@ -90,7 +90,10 @@
 //! ```
 
 // `!(a < b)` is deliberate throughout: it is also true when a value is NaN.
-#![allow(clippy::neg_cmp_op_on_partial_ord)]
+#![allow(
+    clippy::neg_cmp_op_on_partial_ord,
+    reason = "`!(a < b)` is also true when a value is NaN, which is what is meant"
+)]
 
 pub mod compose;
 mod error;

@@ -92,7 +92,7 @@ impl RowCtx {
     /// The row context of a canonical non-horizontal edge at `β = p₂ − a₂`; `None` if the
     /// edge's y-range does not meet `(p₂ − R, p₂ + R)`.
     #[inline]
-    pub fn new(k: &Bspline1, e: &Edge, beta: f64) -> Option<RowCtx> {
+    pub(crate) fn new(k: &Bspline1, e: &Edge, beta: f64) -> Option<RowCtx> {
         match k.degree {
             1 => Self::new_in::<1>(k, e, beta),
             2 => Self::new_in::<2>(k, e, beta),
@@ -122,7 +122,7 @@ impl RowCtx {
 
     /// Kernel x coordinates `(x(sl), x(sr))` of the windowed edge for `α = p₁ − a₁`.
     #[inline]
-    pub fn xs(&self, e: &Edge, alpha: f64) -> (f64, f64) {
+    pub(crate) fn xs(&self, e: &Edge, alpha: f64) -> (f64, f64) {
         let xl = alpha - e.m * self.dl;
         (xl, xl + self.dx_win)
     }
@@ -130,14 +130,14 @@ impl RowCtx {
     /// True when the windowed edge lies entirely at `x ≥ R` (kernel coordinates), i.e. the
     /// exact far-left shortcut applies and the contribution is [`RowCtx::far`].
     #[inline]
-    pub fn is_far_left(&self, e: &Edge, alpha: f64, r: f64) -> bool {
+    pub(crate) fn is_far_left(&self, e: &Edge, alpha: f64, r: f64) -> bool {
         let (xl, xr) = self.xs(e, alpha);
         xl.min(xr) >= r
     }
 
     /// True when the windowed edge lies entirely at `x ≤ −R` (contribution 0).
     #[inline]
-    pub fn is_far_right(&self, e: &Edge, alpha: f64, r: f64) -> bool {
+    pub(crate) fn is_far_right(&self, e: &Edge, alpha: f64, r: f64) -> bool {
         let (xl, xr) = self.xs(e, alpha);
         xl.max(xr) <= -r
     }
@@ -145,7 +145,7 @@ impl RowCtx {
     /// `E(a,b)(p)` of the canonical edge (without the multiplicity), for `α = p₁ − a₁`:
     /// `E = −∫_{sl}^{sr} C(x(s)) B(s) ds`, `x(s) = x(sl) + m (s − sl)`.
     #[inline]
-    pub fn value(&self, k: &Bspline1, e: &Edge, alpha: f64) -> f64 {
+    pub(crate) fn value(&self, k: &Bspline1, e: &Edge, alpha: f64) -> f64 {
         match k.degree {
             1 => self.value_in::<1>(k, e, alpha),
             2 => self.value_in::<2>(k, e, alpha),
@@ -1098,7 +1098,6 @@ impl AreaSpline {
     /// give the winding number as spans (filled into `out`), each box gives the union of the
     /// column intervals its Minkowski sums with the edges cover, and only the samples in the
     /// intersection of the three unions ("near") are looked at one by one.
-    #[allow(clippy::too_many_arguments)]
     fn mask_band(
         &self,
         grid: &Grid,

@@ -339,7 +339,6 @@ impl<'a> Plan<'a> {
     }
 
     /// Decides the pixels `c0..c1` of row `r` (near pixels) into `orow`.
-    #[allow(clippy::too_many_arguments)]
     fn decide<F>(
         &self,
         r: usize,

@@ -436,7 +436,6 @@ fn push<V: Arith>(s: &mut [i64], f: &mut [V], len: &mut usize, w: i64, fw: V, p:
 /// changes no segment, ties included, and saves its push and later pop: most of the
 /// candidates under a wide object whose columns are deep.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
 fn push_run<V: Arith>(
     s: &mut [i64],
     f: &mut [V],

@@ -175,7 +175,6 @@ fn drive<S: core::RowSink>(
     )
 }
 
-#[allow(clippy::too_many_arguments)]
 fn drive_limited<S: core::RowSink>(
     mask: ArrayView2<'_, bool>,
     p: core::Params,

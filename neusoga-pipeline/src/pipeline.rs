@@ -398,7 +398,10 @@ fn any_object(mask: &ndarray::Array2<bool>) -> bool {
 
 /// The early geometry as one part with its time, its stage G error (reported only if it is
 /// used), and its first rendering.
-#[allow(clippy::type_complexity)]
+#[allow(
+    clippy::type_complexity,
+    reason = "three named parts of one early result, each used once"
+)]
 fn split_early(
     early: Option<EarlyGeometry>,
 ) -> (

@@ -65,7 +65,7 @@ pub(crate) struct Curve {
 }
 
 impl Curve {
-    pub fn base(&self) -> &[Point2<f64>] {
+    pub(crate) fn base(&self) -> &[Point2<f64>] {
         &self.candidates[self.level]
     }
     fn last_level(&self) -> bool {
@@ -88,7 +88,7 @@ impl Curve {
             simplify_open_mask(self.base(), tolerance)
         };
     }
-    pub fn kept(&self) -> Vec<usize> {
+    pub(crate) fn kept(&self) -> Vec<usize> {
         self.keep
             .iter()
             .enumerate()
@@ -96,7 +96,7 @@ impl Curve {
             .map(|(i, _)| i)
             .collect()
     }
-    pub fn control(&self) -> Vec<Point2<f64>> {
+    pub(crate) fn control(&self) -> Vec<Point2<f64>> {
         let b = self.base();
         self.kept().into_iter().map(|i| b[i]).collect()
     }
@@ -126,7 +126,7 @@ impl Curve {
     /// Upper bound of the largest distance from `pts` to the control polygon, where `pos[j]` is
     /// the (fractional) base index that `pts[j]` corresponds to: the distance to the nearest of
     /// the control segment spanning `pos[j]` and its two neighbours.
-    pub fn deviation_of(&self, pts: &[Point2<f64>], pos: &[f64]) -> f64 {
+    pub(crate) fn deviation_of(&self, pts: &[Point2<f64>], pos: &[f64]) -> f64 {
         let b = self.base();
         let n = b.len();
         let kept = self.kept();
@@ -183,7 +183,7 @@ impl Curve {
     }
 
     /// Maximum distance of the reference samples to the control segment spanning them.
-    pub fn max_deviation(&self) -> f64 {
+    pub(crate) fn max_deviation(&self) -> f64 {
         let reference = &self.candidates[self.reference[self.level]];
         let b = self.base();
         let n = b.len();

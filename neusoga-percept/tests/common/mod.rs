@@ -1,12 +1,15 @@
 //! Test helpers: brute-force EDT, synthetic shapes, IoU.
-#![allow(dead_code)]
+#![allow(
+    dead_code,
+    reason = "each test binary uses only some of the shared references"
+)]
 
 use ndarray::Array2;
 
 /// Exact EDT by brute force: distance from each inside pixel centre to the nearest outside pixel
 /// centre (pixels beyond the array are not background), 0 outside. Only outside pixels with an
 /// inside 4-neighbour can be nearest, so only those are scanned.
-pub fn brute_edt(mask: &Array2<bool>) -> Array2<f32> {
+pub(crate) fn brute_edt(mask: &Array2<bool>) -> Array2<f32> {
     let (rows, cols) = mask.dim();
     let mut border = Vec::new();
     for ((r, c), &m) in mask.indexed_iter() {
@@ -48,7 +51,7 @@ pub fn brute_edt(mask: &Array2<bool>) -> Array2<f32> {
 }
 
 /// Pixels whose centre lies within `r` of `(x, y)`.
-pub fn disc(rows: usize, cols: usize, x: f64, y: f64, r: f64) -> Array2<bool> {
+pub(crate) fn disc(rows: usize, cols: usize, x: f64, y: f64, r: f64) -> Array2<bool> {
     Array2::from_shape_fn((rows, cols), |(i, j)| {
         let (dx, dy) = (j as f64 + 0.5 - x, i as f64 + 0.5 - y);
         dx * dx + dy * dy <= r * r
@@ -56,19 +59,26 @@ pub fn disc(rows: usize, cols: usize, x: f64, y: f64, r: f64) -> Array2<bool> {
 }
 
 /// Axis-aligned rectangle of pixels with rows r0..r1, cols c0..c1.
-pub fn rect(rows: usize, cols: usize, r0: usize, r1: usize, c0: usize, c1: usize) -> Array2<bool> {
+pub(crate) fn rect(
+    rows: usize,
+    cols: usize,
+    r0: usize,
+    r1: usize,
+    c0: usize,
+    c1: usize,
+) -> Array2<bool> {
     Array2::from_shape_fn((rows, cols), |(i, j)| {
         (r0..r1).contains(&i) && (c0..c1).contains(&j)
     })
 }
 
-pub fn or(a: &Array2<bool>, b: &Array2<bool>) -> Array2<bool> {
+pub(crate) fn or(a: &Array2<bool>, b: &Array2<bool>) -> Array2<bool> {
     let mut o = a.clone();
     o.zip_mut_with(b, |x, &y| *x |= y);
     o
 }
 
-pub fn iou(a: &Array2<bool>, b: &Array2<bool>) -> f64 {
+pub(crate) fn iou(a: &Array2<bool>, b: &Array2<bool>) -> f64 {
     let (mut i, mut u) = (0usize, 0usize);
     for (&x, &y) in a.iter().zip(b.iter()) {
         i += usize::from(x && y);
@@ -81,6 +91,6 @@ pub fn iou(a: &Array2<bool>, b: &Array2<bool>) -> f64 {
     }
 }
 
-pub fn count(a: &Array2<bool>) -> usize {
+pub(crate) fn count(a: &Array2<bool>) -> usize {
     a.iter().filter(|&&b| b).count()
 }

@@ -304,7 +304,7 @@ fn parse_segmentation(path: &Path, v: &Value, ctx: &str) -> Result<CocoSegmentat
 
 /// The annotation's `(id, image_id, category_id)` handed to a filter before its segmentation is
 /// converted.
-pub type AnnotationKey = (u64, u64, u64);
+pub(super) type AnnotationKey = (u64, u64, u64);
 
 struct Ctx<'a> {
     path: &'a Path,

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 /// The shared data folder: `$NEUSOGA_DATA`, else `../shared/data` beside the repository.
 /// `None`, with the reason printed, when it is absent (the tests that need it then skip).
-pub fn data_dir() -> Option<PathBuf> {
+pub(crate) fn data_dir() -> Option<PathBuf> {
     let dir = std::env::var_os("NEUSOGA_DATA")
         .map(PathBuf::from)
         .unwrap_or_else(|| {

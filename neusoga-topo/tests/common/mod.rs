@@ -1,12 +1,15 @@
 //! Brute-force references shared by the integration tests.
-#![allow(dead_code)]
+#![allow(
+    dead_code,
+    reason = "each test binary uses only some of the shared references"
+)]
 
 use ndarray::Array2;
 use neusoga_topo::Connectivity;
 
 /// Brute-force EDT: distance between pixel centres to the nearest `false` pixel (infinity when
 /// there is none), 0 on `false` pixels.
-pub fn brute_edt(m: &Array2<bool>) -> Array2<f32> {
+pub(crate) fn brute_edt(m: &Array2<bool>) -> Array2<f32> {
     let bg: Vec<(usize, usize)> = m
         .indexed_iter()
         .filter(|(_, &v)| !v)
@@ -44,7 +47,7 @@ fn neighbours(eight: bool) -> &'static [(isize, isize)] {
 
 /// Flood-fill labels of the pixels equal to `value` under 8- or 4-connectivity, in raster order
 /// of first pixels; `-1` elsewhere. Returns (labels, count).
-pub fn flood(m: &Array2<bool>, value: bool, eight: bool) -> (Array2<i64>, usize) {
+pub(crate) fn flood(m: &Array2<bool>, value: bool, eight: bool) -> (Array2<i64>, usize) {
     let (rows, cols) = m.dim();
     let mut lab = Array2::from_elem((rows, cols), -1i64);
     let mut n = 0;
@@ -75,7 +78,7 @@ pub fn flood(m: &Array2<bool>, value: bool, eight: bool) -> (Array2<i64>, usize)
 }
 
 /// Brute-force components, holes and hole parents.
-pub struct Brute {
+pub(crate) struct Brute {
     pub fg: Array2<i64>,
     pub n_fg: usize,
     /// Hole index per pixel (-1 elsewhere), holes in raster order.
@@ -85,7 +88,7 @@ pub struct Brute {
     pub parent: Vec<usize>,
 }
 
-pub fn brute(m: &Array2<bool>, conn: Connectivity) -> Brute {
+pub(crate) fn brute(m: &Array2<bool>, conn: Connectivity) -> Brute {
     let eight = conn == Connectivity::Eight;
     let (rows, cols) = m.dim();
     let (fg, n_fg) = flood(m, true, eight);
@@ -151,14 +154,14 @@ pub fn brute(m: &Array2<bool>, conn: Connectivity) -> Brute {
 }
 
 /// A mask from a picture: `#` foreground, anything else background.
-pub fn pic(rows: &[&str]) -> Array2<bool> {
+pub(crate) fn pic(rows: &[&str]) -> Array2<bool> {
     let h = rows.len();
     let w = rows.iter().map(|r| r.len()).max().unwrap_or(0);
     Array2::from_shape_fn((h, w), |(r, c)| rows[r].as_bytes().get(c) == Some(&b'#'))
 }
 
 /// A mask of pixels whose centre lies within `radius` of one of the discs `(cx, cy, r)`.
-pub fn discs(rows: usize, cols: usize, d: &[(f64, f64, f64)]) -> Array2<bool> {
+pub(crate) fn discs(rows: usize, cols: usize, d: &[(f64, f64, f64)]) -> Array2<bool> {
     Array2::from_shape_fn((rows, cols), |(r, c)| {
         let (x, y) = (c as f64 + 0.5, r as f64 + 0.5);
         d.iter()
@@ -167,7 +170,14 @@ pub fn discs(rows: usize, cols: usize, d: &[(f64, f64, f64)]) -> Array2<bool> {
 }
 
 /// Annulus centred at `(cx, cy)` (pixel-centre distance in `[r0, r1]`).
-pub fn annulus(rows: usize, cols: usize, cx: f64, cy: f64, r0: f64, r1: f64) -> Array2<bool> {
+pub(crate) fn annulus(
+    rows: usize,
+    cols: usize,
+    cx: f64,
+    cy: f64,
+    r0: f64,
+    r1: f64,
+) -> Array2<bool> {
     Array2::from_shape_fn((rows, cols), |(r, c)| {
         let d = ((c as f64 + 0.5 - cx).powi(2) + (r as f64 + 0.5 - cy).powi(2)).sqrt();
         (r0..=r1).contains(&d)

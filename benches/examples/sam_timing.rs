@@ -1,6 +1,6 @@
 //! Times the SAM backend: encoder, one decoder call, and a 10-core observation (one encoder run).
 //!
-//! `eval "$(bash scripts/fetch-sam.sh)" && cargo run --release -p neusoga-percept --features sam --example sam_timing`
+//! `eval "$(bash scripts/fetch-sam.sh)" && cargo run --release -p neusoga-benches --features sam --example sam_timing`
 //! (the ONNX work runs in the ONNX Runtime library, so the dev profile gives the same times).
 
 #[cfg(feature = "sam")]

@@ -1,15 +1,11 @@
 //! Quick median timings of the geometry stage on the shared benchmark masks (the same generators
-//! as `cargo bench -p neusoga-benches --bench scalespace`, included from `benches/src/lib.rs`).
-//! Run with `cargo run --release -p neusoga-scalespace --example timing`.
-
-#[path = "../../benches/src/lib.rs"]
-#[allow(dead_code)]
-mod bench_masks;
+//! as `cargo bench -p neusoga-benches --bench scalespace`).
+//! Run with `cargo run --release -p neusoga-benches --example scalespace_timing`.
 
 use std::time::Instant;
 
-use bench_masks::curves::wobbly;
-use bench_masks::masks::{blob, thin};
+use neusoga_benches::curves::wobbly;
+use neusoga_benches::masks::{blob, thin};
 use neusoga_scalespace::{
     abstract_mask, fuse, resample_closed, simplify_closed, smooth_closed_direct, smooth_closed_fft,
     trace, FusionOptions, GeometryOptions, TraceOptions,
