@@ -148,33 +148,6 @@ fn geojson_rings(text: &str, rows: usize) -> Option<Vec<Vec<Point2<f64>>>> {
     Some(rings)
 }
 
-/// Even-odd rasterisation of `rings` at the pixel centres `(c + ½, r + ½)`.
-fn rasterise(rings: &[Vec<Point2<f64>>], rows: usize, cols: usize) -> Array2<bool> {
-    let mut out = Array2::from_elem((rows, cols), false);
-    let mut xs = Vec::new();
-    for r in 0..rows {
-        let y = r as f64 + 0.5;
-        xs.clear();
-        for ring in rings {
-            for (i, p) in ring.iter().enumerate() {
-                let q = ring[(i + 1) % ring.len()];
-                if (p.y <= y) != (q.y <= y) {
-                    xs.push(p.x + (y - p.y) / (q.y - p.y) * (q.x - p.x));
-                }
-            }
-        }
-        xs.sort_by(f64::total_cmp);
-        for pair in xs.chunks_exact(2) {
-            let c0 = (pair[0] - 0.5).ceil().max(0.0) as usize;
-            let c1 = ((pair[1] - 0.5).ceil().max(0.0) as usize).min(cols);
-            for c in c0..c1 {
-                out[[r, c]] = true;
-            }
-        }
-    }
-    out
-}
-
 /// Coordinate pairs in the path data of potrace's SVG output.
 fn svg_points(svg: &str) -> usize {
     let mut n = 0;
@@ -207,7 +180,7 @@ fn potrace(obs: &Observation, dir: &Path) -> Option<Score> {
         return None;
     }
     let rings = geojson_rings(&String::from_utf8_lossy(&geo.stdout), rows)?;
-    let raster = rasterise(&rings, rows, cols);
+    let raster = neusoga_areaspline::rings_mask(&rings, rows, cols);
     let d = metrics::curve_distance(obs.mask.view(), &rings);
     let conn = Connectivity::Eight;
     Some(Score {

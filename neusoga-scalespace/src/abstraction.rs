@@ -216,29 +216,6 @@ impl MaskGeometry {
     }
 }
 
-/// The geometry stage behind a trait, for pipelines that swap implementations.
-pub trait GeometryAbstractor {
-    /// Abstracts one part mask into control polygons.
-    fn abstract_mask(&self, mask: ArrayView2<bool>) -> Result<MaskGeometry, GeomError>;
-    /// Abstracts a label image of disjoint parts with shared boundaries.
-    fn abstract_partition(
-        &self,
-        labels: ArrayView2<u32>,
-    ) -> Result<crate::PartitionGeometry, GeomError>;
-}
-
-impl GeometryAbstractor for GeometryOptions {
-    fn abstract_mask(&self, mask: ArrayView2<bool>) -> Result<MaskGeometry, GeomError> {
-        abstract_mask(mask, self)
-    }
-    fn abstract_partition(
-        &self,
-        labels: ArrayView2<u32>,
-    ) -> Result<crate::PartitionGeometry, GeomError> {
-        crate::abstract_partition(labels, self)
-    }
-}
-
 /// Decides which traced rings are kept.
 pub(crate) fn drop_rings(
     contours: &[Contour],

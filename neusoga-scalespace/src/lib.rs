@@ -50,8 +50,7 @@ mod smooth;
 mod trace;
 
 pub use abstraction::{
-    abstract_mask, refit, DropReason, DroppedRing, GeometryAbstractor, GeometryOptions,
-    MaskGeometry, RingReport,
+    abstract_mask, refit, DropReason, DroppedRing, GeometryOptions, MaskGeometry, RingReport,
 };
 pub use error::GeomError;
 pub use partition::{

@@ -12,6 +12,7 @@ use std::fmt;
 use std::io::{BufReader, Read};
 use std::path::Path;
 
+use nalgebra::Point2;
 use ndarray::{Array2, ArrayView2};
 use serde::de::{self, DeserializeSeed, IgnoredAny, MapAccess, SeqAccess, Visitor};
 use serde_json::{Map, Value};
@@ -561,57 +562,22 @@ impl CocoFile {
 }
 
 /// Rasterises COCO polygons `[x0, y0, x1, y1, ...]` onto a `height × width` mask: a pixel is
-/// set when its centre `(c + 0.5, r + 0.5)` is inside some polygon (even-odd rule; a centre
-/// exactly on a left edge is inside, on a right edge outside). Polygons with fewer than three
-/// points or odd length are ignored.
+/// set when its centre `(c + 0.5, r + 0.5)` is inside some polygon (each polygon by the
+/// even-odd rule of [`neusoga_areaspline::rings_mask`]: a centre exactly on a left edge is
+/// inside, on a right edge outside; the polygons united). Polygons with fewer than three points,
+/// odd length or a non-finite coordinate are ignored.
 pub fn rasterize_polygons(polygons: &[Vec<f64>], height: usize, width: usize) -> Array2<bool> {
     let mut mask = Array2::from_elem((height, width), false);
-    let mut rows: Vec<Vec<f64>> = vec![Vec::new(); height];
     for poly in polygons {
         if poly.len() < 6 || poly.len() % 2 != 0 || poly.iter().any(|v| !v.is_finite()) {
             continue;
         }
-        for r in rows.iter_mut() {
-            r.clear();
-        }
-        let n = poly.len() / 2;
-        for i in 0..n {
-            let (ax, ay) = (poly[2 * i], poly[2 * i + 1]);
-            let j = (i + 1) % n;
-            let (bx, by) = (poly[2 * j], poly[2 * j + 1]);
-            if ay == by {
-                continue;
-            }
-            let (lo, hi) = (ay.min(by), ay.max(by));
-            // Rows whose centre y = r + 0.5 satisfies lo <= y < hi (half-open: each vertex
-            // counted once).
-            let r0 = (lo - 0.5).ceil().max(0.0);
-            let r1 = ((hi - 0.5).ceil() - 1.0).min(height as f64 - 1.0);
-            if r0 > r1 {
-                continue;
-            }
-            for r in r0 as usize..=r1 as usize {
-                let y = r as f64 + 0.5;
-                rows[r].push(ax + (y - ay) * (bx - ax) / (by - ay));
-            }
-        }
-        for (r, xs) in rows.iter_mut().enumerate() {
-            if xs.len() < 2 {
-                continue;
-            }
-            xs.sort_by(f64::total_cmp);
-            for pair in xs.chunks_exact(2) {
-                // Columns with x0 <= c + 0.5 < x1.
-                let c0 = (pair[0] - 0.5).ceil().max(0.0);
-                let c1 = ((pair[1] - 0.5).ceil() - 1.0).min(width as f64 - 1.0);
-                if c0 > c1 {
-                    continue;
-                }
-                for c in c0 as usize..=c1 as usize {
-                    mask[(r, c)] = true;
-                }
-            }
-        }
+        let ring: Vec<Point2<f64>> = poly
+            .chunks_exact(2)
+            .map(|p| Point2::new(p[0], p[1]))
+            .collect();
+        let inside = neusoga_areaspline::rings_mask(&[ring], height, width);
+        mask.zip_mut_with(&inside, |m, &i| *m |= i);
     }
     mask
 }
