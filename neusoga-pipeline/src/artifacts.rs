@@ -6,15 +6,17 @@
 //! destination either keeps its previous content (or does not exist) or holds the complete new
 //! content.
 //!
-//! The `.npy` writer produces format version 1.0 files (little-endian `<f4` / `<f8`, C order,
-//! two-dimensional), readable by `numpy.load`; [`read_npy_f32`] / [`read_npy_f64`] read them back
-//! (used by the tests and by anyone checking a run).
+//! `.npy` files (format version 1.0, little-endian `<f4` / `<f8`, C order, two-dimensional) are
+//! written byte for byte as `numpy.save` writes them ([`npy_bytes`], [`write_npy`]) and read
+//! through `ndarray-npy` ([`read_npy_f32`] / [`read_npy_f64`], used by the tests and by anyone
+//! checking a run).
 
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use ndarray::Array2;
+use ndarray_npy::{ReadNpyExt, ReadableElement};
 
 /// Errors while writing or reading artifacts.
 #[derive(Debug, thiserror::Error)]
@@ -105,47 +107,31 @@ pub fn to_json_bytes<T: serde::Serialize + ?Sized>(
 }
 
 /// Element types that can be stored in a `.npy` file.
-pub trait NpyElement: Copy {
+pub trait NpyElement: Copy + ReadableElement {
     /// The NumPy `descr` string (`<f4`, `<f8`).
     const DESCR: &'static str;
-    /// Size of one element in bytes.
-    const SIZE: usize;
     /// Append the little-endian bytes of `self`.
     fn write_le(self, out: &mut Vec<u8>);
-    /// Decode one element from exactly [`Self::SIZE`] little-endian bytes.
-    fn read_le(bytes: &[u8]) -> Self;
 }
 
 impl NpyElement for f32 {
     const DESCR: &'static str = "<f4";
-    const SIZE: usize = 4;
     fn write_le(self, out: &mut Vec<u8>) {
         out.extend_from_slice(&self.to_le_bytes());
-    }
-    fn read_le(bytes: &[u8]) -> Self {
-        let mut b = [0u8; 4];
-        b.copy_from_slice(&bytes[..4]);
-        f32::from_le_bytes(b)
     }
 }
 
 impl NpyElement for f64 {
     const DESCR: &'static str = "<f8";
-    const SIZE: usize = 8;
     fn write_le(self, out: &mut Vec<u8>) {
         out.extend_from_slice(&self.to_le_bytes());
     }
-    fn read_le(bytes: &[u8]) -> Self {
-        let mut b = [0u8; 8];
-        b.copy_from_slice(&bytes[..8]);
-        f64::from_le_bytes(b)
-    }
 }
 
-/// Encode a 2-D array as a NumPy version 1.0 `.npy` file (C order).
-///
-/// The header is the Python dict literal NumPy writes, padded with spaces and terminated by a
-/// newline so that the data starts at a multiple of 64 bytes.
+/// Encode a 2-D array as a NumPy version 1.0 `.npy` file (C order), byte for byte what
+/// `numpy.save` writes: the header is NumPy's dict literal (with its trailing `, }`, which
+/// `ndarray-npy`'s writer leaves out), padded with spaces and terminated by a newline so that
+/// the data starts at a multiple of 64 bytes.
 pub fn npy_bytes<T: NpyElement>(array: &Array2<T>) -> Vec<u8> {
     let (rows, cols) = array.dim();
     let dict = format!(
@@ -158,7 +144,7 @@ pub fn npy_bytes<T: NpyElement>(array: &Array2<T>) -> Vec<u8> {
     let unpadded = 10 + dict.len() + 1;
     let padding = (64 - unpadded % 64) % 64;
     let header_len = dict.len() + padding + 1;
-    let mut out = Vec::with_capacity(10 + header_len + rows * cols * T::SIZE);
+    let mut out = Vec::with_capacity(10 + header_len + rows * cols * std::mem::size_of::<T>());
     out.extend_from_slice(b"\x93NUMPY");
     out.push(1);
     out.push(0);
@@ -177,128 +163,9 @@ pub fn write_npy<T: NpyElement>(path: &Path, array: &Array2<T>) -> Result<(), Ar
     write_atomic(path, &npy_bytes(array))
 }
 
-/// A parsed `.npy` header.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct NpyHeader {
-    /// The `descr` entry, e.g. `<f8`.
-    pub descr: String,
-    /// The `fortran_order` entry.
-    pub fortran_order: bool,
-    /// The `shape` entry.
-    pub shape: Vec<usize>,
-    /// Offset of the first data byte.
-    pub data_offset: usize,
-}
-
-/// Parse and validate the header of a version 1.0 `.npy` file.
-pub fn parse_npy_header(bytes: &[u8]) -> Result<NpyHeader, ArtifactError> {
-    let bad = |m: &str| ArtifactError::Npy(m.to_string());
-    if bytes.len() < 10 || &bytes[..6] != b"\x93NUMPY" {
-        return Err(bad("missing \\x93NUMPY magic"));
-    }
-    if bytes[6] != 1 || bytes[7] != 0 {
-        return Err(ArtifactError::Npy(format!(
-            "unsupported version {}.{}",
-            bytes[6], bytes[7]
-        )));
-    }
-    let header_len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
-    let data_offset = 10 + header_len;
-    if bytes.len() < data_offset {
-        return Err(bad("header is truncated"));
-    }
-    if !data_offset.is_multiple_of(64) {
-        return Err(ArtifactError::Npy(format!(
-            "data offset {data_offset} is not a multiple of 64"
-        )));
-    }
-    let header =
-        std::str::from_utf8(&bytes[10..data_offset]).map_err(|_| bad("header is not ASCII"))?;
-    if !header.ends_with('\n') {
-        return Err(bad("header does not end with a newline"));
-    }
-    let header = header.trim_end();
-    if !(header.starts_with('{') && header.ends_with('}')) {
-        return Err(bad("header is not a dict literal"));
-    }
-    let field = |key: &str| -> Result<&str, ArtifactError> {
-        let pat = format!("'{key}':");
-        let at = header
-            .find(&pat)
-            .ok_or_else(|| ArtifactError::Npy(format!("header has no '{key}'")))?;
-        Ok(header[at + pat.len()..].trim_start())
-    };
-    let descr_rest = field("descr")?;
-    let descr = descr_rest
-        .strip_prefix('\'')
-        .and_then(|s| s.split('\'').next())
-        .ok_or_else(|| bad("descr is not a string"))?
-        .to_string();
-    let fo = field("fortran_order")?;
-    let fortran_order = if fo.starts_with("False") {
-        false
-    } else if fo.starts_with("True") {
-        true
-    } else {
-        return Err(bad("fortran_order is not a bool"));
-    };
-    let shape_rest = field("shape")?;
-    let inner = shape_rest
-        .strip_prefix('(')
-        .and_then(|s| s.split(')').next())
-        .ok_or_else(|| bad("shape is not a tuple"))?;
-    let mut shape = Vec::new();
-    for part in inner.split(',') {
-        let t = part.trim();
-        if t.is_empty() {
-            continue;
-        }
-        shape.push(
-            t.parse::<usize>()
-                .map_err(|_| ArtifactError::Npy(format!("bad shape entry {t:?}")))?,
-        );
-    }
-    Ok(NpyHeader {
-        descr,
-        fortran_order,
-        shape,
-        data_offset,
-    })
-}
-
-fn read_npy<T: NpyElement>(bytes: &[u8]) -> Result<Array2<T>, ArtifactError> {
-    let h = parse_npy_header(bytes)?;
-    if h.descr != T::DESCR {
-        return Err(ArtifactError::Npy(format!(
-            "descr is {:?}, expected {:?}",
-            h.descr,
-            T::DESCR
-        )));
-    }
-    if h.fortran_order {
-        return Err(ArtifactError::Npy("Fortran order is not supported".into()));
-    }
-    if h.shape.len() != 2 {
-        return Err(ArtifactError::Npy(format!(
-            "expected a 2-D array, shape is {:?}",
-            h.shape
-        )));
-    }
-    let (rows, cols) = (h.shape[0], h.shape[1]);
-    let n = rows
-        .checked_mul(cols)
-        .ok_or_else(|| ArtifactError::Npy("shape overflows".into()))?;
-    let data = &bytes[h.data_offset..];
-    if data.len() != n * T::SIZE {
-        return Err(ArtifactError::Npy(format!(
-            "data has {} bytes, shape {:?} needs {}",
-            data.len(),
-            h.shape,
-            n * T::SIZE
-        )));
-    }
-    let values: Vec<T> = data.chunks_exact(T::SIZE).map(T::read_le).collect();
-    Array2::from_shape_vec((rows, cols), values).map_err(|e| ArtifactError::Npy(e.to_string()))
+/// Read a 2-D `.npy` file of element type `T` from bytes, through `ndarray-npy`.
+fn read_npy<T: ReadableElement>(bytes: &[u8]) -> Result<Array2<T>, ArtifactError> {
+    Array2::<T>::read_npy(bytes).map_err(|e| ArtifactError::Npy(e.to_string()))
 }
 
 /// Read a 2-D `<f4` `.npy` file from bytes.
@@ -319,10 +186,14 @@ mod tests {
     fn npy_roundtrip_and_alignment() {
         let a = Array2::from_shape_fn((3, 5), |(r, c)| (r * 10 + c) as f64 * 0.5);
         let bytes = npy_bytes(&a);
-        let h = parse_npy_header(&bytes).unwrap();
-        assert_eq!(h.data_offset % 64, 0);
-        assert_eq!(h.shape, vec![3, 5]);
-        assert_eq!(h.descr, "<f8");
+        assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00");
+        let offset = 10 + usize::from(u16::from_le_bytes([bytes[8], bytes[9]]));
+        assert_eq!(offset % 64, 0);
+        let header = std::str::from_utf8(&bytes[10..offset]).unwrap();
+        assert!(
+            header.contains("'descr': '<f8'") && header.contains("(3, 5)"),
+            "{header}"
+        );
         assert_eq!(read_npy_f64(&bytes).unwrap(), a);
         let b = a.mapv(|v| v as f32);
         assert_eq!(read_npy_f32(&npy_bytes(&b)).unwrap(), b);

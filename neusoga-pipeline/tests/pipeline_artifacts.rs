@@ -4,7 +4,7 @@
 use neusoga_areaspline::Composition;
 use neusoga_areaspline::Model;
 use neusoga_areaspline::{AreaSpline, Grid};
-use neusoga_pipeline::artifacts::{parse_npy_header, read_npy_f32, read_npy_f64};
+use neusoga_pipeline::artifacts::{read_npy_f32, read_npy_f64};
 use neusoga_pipeline::demo;
 use neusoga_pipeline::output::{world_model, OutputOptions, RunFiles};
 use neusoga_pipeline::pipeline::PartsGeometry;
@@ -111,11 +111,18 @@ fn files_are_valid_and_model_reproduces_field() {
         // .npy headers.
         let (rows, cols) = o.mask.dim();
         for (n, descr) in [("edt.npy", "<f4"), ("field.npy", "<f8")] {
-            let h = parse_npy_header(&get(n)).unwrap();
-            assert_eq!(h.descr, descr);
-            assert_eq!(h.shape, vec![rows, cols]);
-            assert!(!h.fortran_order);
-            assert_eq!(h.data_offset % 64, 0);
+            let bytes = get(n);
+            assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00", "{n}");
+            let offset = 10 + usize::from(u16::from_le_bytes([bytes[8], bytes[9]]));
+            assert_eq!(offset % 64, 0, "{n}");
+            let header = std::str::from_utf8(&bytes[10..offset]).unwrap();
+            for part in [
+                format!("'descr': '{descr}'"),
+                "'fortran_order': False".to_string(),
+                format!("'shape': ({rows}, {cols})"),
+            ] {
+                assert!(header.contains(&part), "{n}: {header}");
+            }
         }
         let field = read_npy_f64(&get("field.npy")).unwrap();
         assert_eq!(field, a.field);
