@@ -72,6 +72,7 @@ mod coco;
 mod error;
 mod frame;
 mod mesh;
+mod parse;
 mod ply;
 mod points;
 mod project;
@@ -90,12 +91,16 @@ pub use coco::{
 pub use error::ObserveError;
 pub use frame::{Frame, View};
 pub use mesh::Mesh;
+pub use parse::{parse_coco, parse_mask_image, parse_mesh, parse_points, MEMORY};
 pub use project::{
     close_mask, fill_small_holes, fill_triangle, nearest_neighbor_distances, project_mesh,
     project_points, project_points_with_radii, rasterize_triangles, Normalization, Projection,
     SplatRadii,
 };
-pub use raster::{boundary_pixels, decode_image, image_to_mask, load_mask_image, load_rgb_image};
+pub use raster::{
+    boundary_pixels, decode_image, decode_image_bytes, image_to_mask, load_mask_image,
+    load_rgb_image,
+};
 
 /// One observation: a binary mask, optionally the RGB image it came from, and its frame.
 #[derive(Clone, Debug)]
@@ -337,6 +342,12 @@ impl Default for ObserveOptions {
 /// numbers).
 fn read_text(path: &Path) -> Result<String, ObserveError> {
     let bytes = std::fs::read(path).map_err(|e| error::io_error(path, e))?;
+    text_of(path, bytes)
+}
+
+/// The text of a file's bytes (UTF-8; invalid bytes become U+FFFD); [`ObserveError::Empty`]
+/// when they are only white space.
+fn text_of(path: &Path, bytes: Vec<u8>) -> Result<String, ObserveError> {
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Err(ObserveError::Empty {
             path: path.to_path_buf(),

@@ -56,6 +56,16 @@ fn map_image_error(
 /// memory. The header is checked before any pixel memory is allocated.
 pub fn decode_image(path: &Path, opts: &ObserveOptions) -> Result<DynamicImage, ObserveError> {
     let bytes = std::fs::read(path).map_err(|e| io_error(path, e))?;
+    decode_image_bytes(path, &bytes, opts)
+}
+
+/// [`decode_image`] of the bytes of an image file; `path` names the source in errors (its
+/// extension is the format's last resort when the bytes have no known signature).
+pub fn decode_image_bytes(
+    path: &Path,
+    bytes: &[u8],
+    opts: &ObserveOptions,
+) -> Result<DynamicImage, ObserveError> {
     if bytes.is_empty() {
         return Err(ObserveError::Empty {
             path: path.to_path_buf(),
@@ -63,7 +73,7 @@ pub fn decode_image(path: &Path, opts: &ObserveOptions) -> Result<DynamicImage, 
         });
     }
     let reader = |limited: bool| -> Result<ImageReader<Cursor<&[u8]>>, ObserveError> {
-        let mut r = ImageReader::new(Cursor::new(bytes.as_slice()))
+        let mut r = ImageReader::new(Cursor::new(bytes))
             .with_guessed_format()
             .map_err(|e| io_error(path, e))?;
         if r.format().is_none() {
