@@ -98,6 +98,7 @@
 pub mod compose;
 mod error;
 mod field;
+mod frame;
 mod grid;
 mod kernel;
 mod levelset;
@@ -112,10 +113,11 @@ pub use compose::{
 };
 pub use error::SplineError;
 pub use field::{Field, LEVEL};
+pub use frame::Frame;
 pub use grid::Grid;
 pub use kernel::{Kernel, MAX_DEGREE};
 pub use levelset::{level_set, level_set_with, LevelSetOptions};
-pub use model::{Composition, Frame, ImageSize, Model, ModelField, ModelPart, MODEL_FORMAT};
+pub use model::{Composition, ImageSize, Model, ModelField, ModelPart, MODEL_FORMAT};
 pub use rings_mask::rings_mask;
 pub use spline::{sample_field, shoelace, AreaSpline, RasterStats};
 pub use svg::{to_svg, to_svg_with, write_svg, SvgStyle};

@@ -2,7 +2,7 @@
 
 use crate::compose::{BinOp, Smoothing};
 use crate::levelset::level_set;
-use crate::{AreaSpline, Field, Grid, Kernel, Rings, SplineError};
+use crate::{AreaSpline, Field, Frame, Grid, Kernel, Rings, SplineError};
 use nalgebra::{Matrix2, Point2, Vector2};
 use ndarray::Array2;
 use serde_json::{json, Map, Value};
@@ -51,28 +51,6 @@ pub struct ImageSize {
     pub width: usize,
     /// Height (rows).
     pub height: usize,
-}
-
-/// The affine map pixel → world: `x' = a·x + b·y + c`, `y' = d·x + e·y + f`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Frame {
-    /// `[a, b, c, d, e, f]`.
-    pub pixel_to_world: [f64; 6],
-}
-
-impl Frame {
-    /// The identity frame.
-    pub fn identity() -> Frame {
-        Frame {
-            pixel_to_world: [1.0, 0.0, 0.0, 0.0, 1.0, 0.0],
-        }
-    }
-
-    /// Maps a pixel-coordinate point to world coordinates.
-    pub fn apply(&self, p: Point2<f64>) -> Point2<f64> {
-        let [a, b, c, d, e, f] = self.pixel_to_world;
-        Point2::new(a * p.x + b * p.y + c, d * p.x + e * p.y + f)
-    }
 }
 
 /// One part of a model: an id and its oriented rings (pixel coordinates).

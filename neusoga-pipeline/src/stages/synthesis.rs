@@ -160,8 +160,6 @@ pub fn build_model(
     let mut m = Model::new(kernel.clone(), parts);
     m.composition = composition;
     m.image = Some(neusoga_areaspline::ImageSize { width, height });
-    m.frame = frame.map(|f| neusoga_areaspline::Frame {
-        pixel_to_world: f.pixel_to_world,
-    });
+    m.frame = frame.copied();
     m
 }
