@@ -6,12 +6,9 @@
 //! the label just above the first pixel). Components, holes, parents and Betti numbers are then
 //! resolved over the labels, not over the pixels: one linear pass over the mask in all.
 
-use std::sync::OnceLock;
-
 use ndarray::{Array2, ArrayView2};
 use serde::{Deserialize, Serialize};
 
-use crate::voids::{self, Void};
 use crate::Connectivity;
 
 /// Inclusive pixel bounding box, `[row, col]` indices.
@@ -452,8 +449,6 @@ pub struct RunLabels {
     row_start: Vec<usize>,
     pub(crate) components: Vec<Component>,
     pub(crate) holes: Vec<Hole>,
-    /// The holes' voids, computed on the first [`RunLabels::voids`].
-    voids: OnceLock<Vec<Void>>,
 }
 
 impl RunLabels {
@@ -481,7 +476,6 @@ impl RunLabels {
             row_start: s.row_start,
             components: res.components,
             holes: res.holes,
-            voids: OnceLock::new(),
         }
     }
 
@@ -497,31 +491,6 @@ impl RunLabels {
     /// The holes, in raster order of their first pixel.
     pub fn holes(&self) -> &[Hole] {
         &self.holes
-    }
-
-    /// The void of every hole (its deepest pixel, see [`Void`]), in hole order: what
-    /// [`extract_labelled`](crate::extract_labelled) reports as [`Topology::voids`](crate::Topology::voids).
-    ///
-    /// They depend on the labelling alone (not on the mask's EDT), so a caller can compute them
-    /// beside the EDT: the first call computes them (an EDT of the hole pixels, or of each
-    /// hole's bounding box when those are smaller), later calls and the extraction reuse them.
-    ///
-    /// ```
-    /// use ndarray::array;
-    /// use neusoga_topo::{Connectivity, RunLabels};
-    /// let ring = array![
-    ///     [true, true, true, true],
-    ///     [true, false, false, true],
-    ///     [true, true, true, true],
-    /// ];
-    /// let l = RunLabels::new(ring.view(), Connectivity::Eight);
-    /// let v = l.voids();
-    /// assert_eq!(v.len(), 1);
-    /// assert_eq!((v[0].hole, v[0].radius), (0, 1.0));
-    /// ```
-    pub fn voids(&self) -> &[Void] {
-        self.voids
-            .get_or_init(|| voids::voids((self.rows, self.cols), &self.holes, self))
     }
 
     /// `(rows, cols)` of the labelled mask.

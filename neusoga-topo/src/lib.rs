@@ -241,9 +241,7 @@ pub trait TopologyExtractor {
     fn extract(&self, mask: ArrayView2<bool>, edt: ArrayView2<f32>) -> Result<Topology, TopoError>;
 
     /// The connectivity under which this extractor can use a [`RunLabels`] computed
-    /// beforehand (e.g. beside the EDT), or `None` (the default) if it cannot. A caller that
-    /// prepares one may also compute [`RunLabels::voids`] beforehand (they need no EDT); the
-    /// default extractor reuses them.
+    /// beforehand (e.g. beside the EDT), or `None` (the default) if it cannot.
     fn labelling_connectivity(&self) -> Option<Connectivity> {
         None
     }
@@ -485,17 +483,16 @@ fn extract_runs(
     lab: &RunLabels,
     options: &TopologyOptions,
 ) -> Result<Topology, TopoError> {
-    // the voids depend only on the labelling (and may have been computed beside the EDT):
-    // concurrently with the cores under `parallel`
+    // the voids depend only on the labelling: concurrently with the cores under `parallel`
     #[cfg(feature = "parallel")]
     let (cores, voids) = rayon::join(
         || cores_with(mask, edt, &lab.components, lab, options),
-        || lab.voids().to_vec(),
+        || lab.voids(),
     );
     #[cfg(not(feature = "parallel"))]
     let (cores, voids) = (
         cores_with(mask, edt, &lab.components, lab, options),
-        lab.voids().to_vec(),
+        lab.voids(),
     );
     let medial_axis = if options.medial_axis {
         Some(medial_axis(mask, edt, &options.medial)?)

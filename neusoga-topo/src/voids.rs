@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::cores::pixel_center;
-use crate::label::{BoundingBox, Hole, Members};
+use crate::label::{BoundingBox, Hole, Members, RunLabels};
 
 /// The deepest point of a hole: the centre of the largest disc inside the hole.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -78,6 +78,31 @@ pub(crate) fn voids(
     }
     let whole = boxes_area((rows, cols), holes) > rows * cols;
     voids_by((rows, cols), holes, lab, whole)
+}
+
+impl RunLabels {
+    /// The void of every hole (its deepest pixel, see [`Void`]), in hole order: what
+    /// [`extract_labelled`](crate::extract_labelled) reports as [`Topology::voids`](crate::Topology::voids).
+    ///
+    /// They depend on the labelling alone (not on the mask's EDT): an EDT of the hole pixels,
+    /// or of each hole's bounding box when those are smaller.
+    ///
+    /// ```
+    /// use ndarray::array;
+    /// use neusoga_topo::{Connectivity, RunLabels};
+    /// let ring = array![
+    ///     [true, true, true, true],
+    ///     [true, false, false, true],
+    ///     [true, true, true, true],
+    /// ];
+    /// let l = RunLabels::new(ring.view(), Connectivity::Eight);
+    /// let v = l.voids();
+    /// assert_eq!(v.len(), 1);
+    /// assert_eq!((v[0].hole, v[0].radius), (0, 1.0));
+    /// ```
+    pub fn voids(&self) -> Vec<Void> {
+        voids(self.dim(), self.holes(), self)
+    }
 }
 
 /// `b` grown by one pixel, within a `rows × cols` image (both at least 1).
@@ -280,7 +305,7 @@ mod tests {
                     }
                 }
             }
-            prop_assert_eq!(runs.voids(), &voids((rows, cols), &images.holes, &images)[..]);
+            prop_assert_eq!(runs.voids(), voids((rows, cols), &images.holes, &images));
         }
     }
 }
