@@ -332,170 +332,21 @@ pub(crate) fn load_ply(path: &Path) -> Result<Mesh, ObserveError> {
 }
 
 pub(crate) fn parse_ply(path: &Path, bytes: &[u8]) -> Result<Mesh, ObserveError> {
-    let p = || path.to_path_buf();
-    if bytes.iter().all(|b| b.is_ascii_whitespace()) {
-        return Err(ObserveError::Empty {
-            path: p(),
-            expected: "a PLY header".into(),
-        });
-    }
-    if !bytes.starts_with(b"ply") {
-        let first = String::from_utf8_lossy(&bytes[..bytes.len().min(20)]).into_owned();
-        return Err(ObserveError::Syntax {
-            path: p(),
-            line: 1,
-            expected: "the magic line `ply`".into(),
-            found: quote(first.lines().next().unwrap_or("")),
-        });
-    }
+    check_magic(path, bytes)?;
     let end = header_end(path, bytes)?;
     let header = String::from_utf8_lossy(&bytes[..end]);
-    let header_lines = header.lines().count();
     let (enc, elements) = parse_header(path, &header)?;
-    let lay = layout(path, &elements)?;
-    let body = &bytes[end..];
-    let mut mesh = Mesh::default();
-    let mut polys: Vec<(String, Vec<f64>)> = Vec::new();
-    let (vei, vidx) = lay.vertex.unwrap_or((usize::MAX, [0; 3]));
-    let last_needed = lay.face.map(|f| f.0).unwrap_or(vei).max(vei);
-    let mut vals: Vec<f64> = Vec::new();
-    let mut list: Vec<f64> = Vec::new();
-    match enc {
-        Encoding::Ascii => {
-            let text = String::from_utf8_lossy(body);
-            let mut lines = text
-                .lines()
-                .enumerate()
-                .map(|(i, l)| (i + 1 + header_lines, l.trim()))
-                .filter(|(_, l)| !l.is_empty());
-            for (ei, el) in elements.iter().enumerate().take(last_needed + 1) {
-                for k in 0..el.count {
-                    let Some((line, l)) = lines.next() else {
-                        return Err(ObserveError::Count {
-                            path: p(),
-                            location: "end of file".into(),
-                            message: format!(
-                                "expected {} `{}` lines as the header (line {}) says, found {k}",
-                                el.count, el.name, el.line
-                            ),
-                        });
-                    };
-                    let mut toks = l.split_whitespace();
-                    let mut num = |what: &str| -> Result<f64, ObserveError> {
-                        let t = toks.next().ok_or_else(|| ObserveError::Syntax {
-                            path: p(),
-                            line,
-                            expected: format!("a value for `{what}`"),
-                            found: "end of line".into(),
-                        })?;
-                        t.parse::<f64>().map_err(|_| ObserveError::Syntax {
-                            path: p(),
-                            line,
-                            expected: format!("a number for `{what}`"),
-                            found: quote(t),
-                        })
-                    };
-                    vals.clear();
-                    for (pi, pr) in el.props.iter().enumerate() {
-                        match pr {
-                            Property::Scalar(_, n) => vals.push(num(n)?),
-                            Property::List(_, _, n) => {
-                                let c = num(n)?;
-                                if !(c >= 0.0 && c.fract() == 0.0 && c <= 1e6) {
-                                    return Err(ObserveError::Syntax {
-                                        path: p(),
-                                        line,
-                                        expected: format!("a list length for `{n}`"),
-                                        found: format!("{c}"),
-                                    });
-                                }
-                                list.clear();
-                                for _ in 0..c as usize {
-                                    list.push(num(n)?);
-                                }
-                                if Some((ei, pi)) == lay.face {
-                                    polys.push((format!("line {line}"), list.clone()));
-                                }
-                                vals.push(0.0);
-                            }
-                        }
-                    }
-                    if ei == vei {
-                        push_vertex(path, &mut mesh, &vals, vidx, &format!("line {line}"))?;
-                    }
-                }
-            }
-        }
-        Encoding::Le | Encoding::Be => {
-            let mut off = 0usize;
-            let take = |off: &mut usize, n: usize, what: &str| -> Result<usize, ObserveError> {
-                if body.len() - *off < n {
-                    return Err(ObserveError::Truncated {
-                        path: p(),
-                        offset: end + *off,
-                        what: what.to_string(),
-                        expected: n,
-                        found: body.len() - *off,
-                    });
-                }
-                let at = *off;
-                *off += n;
-                Ok(at)
-            };
-            for (ei, el) in elements.iter().enumerate().take(last_needed + 1) {
-                mesh.vertices.reserve(if ei == vei {
-                    el.count.min(body.len() / 3)
-                } else {
-                    0
-                });
-                for k in 0..el.count {
-                    vals.clear();
-                    for (pi, pr) in el.props.iter().enumerate() {
-                        match pr {
-                            Property::Scalar(t, n) => {
-                                let at =
-                                    take(&mut off, t.size(), &format!("`{}` {k} `{n}`", el.name))?;
-                                vals.push(t.read(&body[at..], enc));
-                            }
-                            Property::List(ct, it, n) => {
-                                let at = take(
-                                    &mut off,
-                                    ct.size(),
-                                    &format!("`{}` {k} `{n}` length", el.name),
-                                )?;
-                                let c = ct.read(&body[at..], enc);
-                                if c < 0.0 {
-                                    return Err(ObserveError::Count {
-                                        path: p(),
-                                        location: format!("byte {}", end + at),
-                                        message: format!("negative list length {c} for `{n}`"),
-                                    });
-                                }
-                                let c = c as usize;
-                                let bytes_needed = c.saturating_mul(it.size());
-                                let at = take(
-                                    &mut off,
-                                    bytes_needed,
-                                    &format!("`{}` {k} `{n}` items", el.name),
-                                )?;
-                                if Some((ei, pi)) == lay.face {
-                                    list.clear();
-                                    for j in 0..c {
-                                        list.push(it.read(&body[at + j * it.size()..], enc));
-                                    }
-                                    polys.push((format!("byte {}", end + at), list.clone()));
-                                }
-                                vals.push(0.0);
-                            }
-                        }
-                    }
-                    if ei == vei {
-                        push_vertex(path, &mut mesh, &vals, vidx, &format!("vertex {k}"))?;
-                    }
-                }
-            }
-        }
-    }
+    let body = Body {
+        path,
+        lay: layout(path, &elements)?,
+        elements: &elements,
+        header_lines: header.lines().count(),
+        end,
+    };
+    let (mut mesh, polys) = match enc {
+        Encoding::Ascii => body.read_ascii(&bytes[end..])?,
+        Encoding::Le | Encoding::Be => body.read_binary(&bytes[end..], enc)?,
+    };
     let n = mesh.vertices.len();
     let mut poly = Vec::new();
     for (loc, l) in &polys {
@@ -507,11 +358,207 @@ pub(crate) fn parse_ply(path: &Path, bytes: &[u8]) -> Result<Mesh, ObserveError>
     }
     if mesh.vertices.is_empty() {
         return Err(ObserveError::Empty {
-            path: p(),
+            path: path.to_path_buf(),
             expected: "at least one vertex (the header declares 0)".into(),
         });
     }
     Ok(mesh)
+}
+
+/// An empty file, or one that does not start with the magic line `ply`, is an error.
+fn check_magic(path: &Path, bytes: &[u8]) -> Result<(), ObserveError> {
+    if bytes.iter().all(|b| b.is_ascii_whitespace()) {
+        return Err(ObserveError::Empty {
+            path: path.to_path_buf(),
+            expected: "a PLY header".into(),
+        });
+    }
+    if !bytes.starts_with(b"ply") {
+        let first = String::from_utf8_lossy(&bytes[..bytes.len().min(20)]).into_owned();
+        return Err(ObserveError::Syntax {
+            path: path.to_path_buf(),
+            line: 1,
+            expected: "the magic line `ply`".into(),
+            found: quote(first.lines().next().unwrap_or("")),
+        });
+    }
+    Ok(())
+}
+
+/// The faces read, as vertex-index lists with their location for errors.
+type Polygons = Vec<(String, Vec<f64>)>;
+
+/// What reading a PLY body needs: its elements and where the vertices and faces are among
+/// them, and where the body starts (`end` bytes, `header_lines` lines in).
+struct Body<'a> {
+    path: &'a Path,
+    elements: &'a [Element],
+    lay: Layout,
+    header_lines: usize,
+    end: usize,
+}
+
+impl Body<'_> {
+    /// The vertex element's index and its x, y, z properties, and the last element needed.
+    fn needed(&self) -> (usize, [usize; 3], usize) {
+        let (vei, vidx) = self.lay.vertex.unwrap_or((usize::MAX, [0; 3]));
+        let last_needed = self.lay.face.map(|f| f.0).unwrap_or(vei).max(vei);
+        (vei, vidx, last_needed)
+    }
+
+    /// The vertices and faces of an ASCII body: one element per non-empty line.
+    fn read_ascii(&self, body: &[u8]) -> Result<(Mesh, Polygons), ObserveError> {
+        let (path, elements, lay, header_lines) =
+            (self.path, self.elements, &self.lay, self.header_lines);
+        let p = || path.to_path_buf();
+        let (vei, vidx, last_needed) = self.needed();
+        let mut mesh = Mesh::default();
+        let mut polys: Polygons = Vec::new();
+        let mut vals: Vec<f64> = Vec::new();
+        let mut list: Vec<f64> = Vec::new();
+        let text = String::from_utf8_lossy(body);
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .map(|(i, l)| (i + 1 + header_lines, l.trim()))
+            .filter(|(_, l)| !l.is_empty());
+        for (ei, el) in elements.iter().enumerate().take(last_needed + 1) {
+            for k in 0..el.count {
+                let Some((line, l)) = lines.next() else {
+                    return Err(ObserveError::Count {
+                        path: p(),
+                        location: "end of file".into(),
+                        message: format!(
+                            "expected {} `{}` lines as the header (line {}) says, found {k}",
+                            el.count, el.name, el.line
+                        ),
+                    });
+                };
+                let mut toks = l.split_whitespace();
+                let mut num = |what: &str| -> Result<f64, ObserveError> {
+                    let t = toks.next().ok_or_else(|| ObserveError::Syntax {
+                        path: p(),
+                        line,
+                        expected: format!("a value for `{what}`"),
+                        found: "end of line".into(),
+                    })?;
+                    t.parse::<f64>().map_err(|_| ObserveError::Syntax {
+                        path: p(),
+                        line,
+                        expected: format!("a number for `{what}`"),
+                        found: quote(t),
+                    })
+                };
+                vals.clear();
+                for (pi, pr) in el.props.iter().enumerate() {
+                    match pr {
+                        Property::Scalar(_, n) => vals.push(num(n)?),
+                        Property::List(_, _, n) => {
+                            let c = num(n)?;
+                            if !(c >= 0.0 && c.fract() == 0.0 && c <= 1e6) {
+                                return Err(ObserveError::Syntax {
+                                    path: p(),
+                                    line,
+                                    expected: format!("a list length for `{n}`"),
+                                    found: format!("{c}"),
+                                });
+                            }
+                            list.clear();
+                            for _ in 0..c as usize {
+                                list.push(num(n)?);
+                            }
+                            if Some((ei, pi)) == lay.face {
+                                polys.push((format!("line {line}"), list.clone()));
+                            }
+                            vals.push(0.0);
+                        }
+                    }
+                }
+                if ei == vei {
+                    push_vertex(path, &mut mesh, &vals, vidx, &format!("line {line}"))?;
+                }
+            }
+        }
+        Ok((mesh, polys))
+    }
+
+    /// The vertices and faces of a binary body in byte order `enc`.
+    fn read_binary(&self, body: &[u8], enc: Encoding) -> Result<(Mesh, Polygons), ObserveError> {
+        let (path, elements, lay, end) = (self.path, self.elements, &self.lay, self.end);
+        let p = || path.to_path_buf();
+        let (vei, vidx, last_needed) = self.needed();
+        let mut mesh = Mesh::default();
+        let mut polys: Polygons = Vec::new();
+        let mut vals: Vec<f64> = Vec::new();
+        let mut list: Vec<f64> = Vec::new();
+        let mut off = 0usize;
+        let take = |off: &mut usize, n: usize, what: &str| -> Result<usize, ObserveError> {
+            if body.len() - *off < n {
+                return Err(ObserveError::Truncated {
+                    path: p(),
+                    offset: end + *off,
+                    what: what.to_string(),
+                    expected: n,
+                    found: body.len() - *off,
+                });
+            }
+            let at = *off;
+            *off += n;
+            Ok(at)
+        };
+        for (ei, el) in elements.iter().enumerate().take(last_needed + 1) {
+            mesh.vertices.reserve(if ei == vei {
+                el.count.min(body.len() / 3)
+            } else {
+                0
+            });
+            for k in 0..el.count {
+                vals.clear();
+                for (pi, pr) in el.props.iter().enumerate() {
+                    match pr {
+                        Property::Scalar(t, n) => {
+                            let at = take(&mut off, t.size(), &format!("`{}` {k} `{n}`", el.name))?;
+                            vals.push(t.read(&body[at..], enc));
+                        }
+                        Property::List(ct, it, n) => {
+                            let at = take(
+                                &mut off,
+                                ct.size(),
+                                &format!("`{}` {k} `{n}` length", el.name),
+                            )?;
+                            let c = ct.read(&body[at..], enc);
+                            if c < 0.0 {
+                                return Err(ObserveError::Count {
+                                    path: p(),
+                                    location: format!("byte {}", end + at),
+                                    message: format!("negative list length {c} for `{n}`"),
+                                });
+                            }
+                            let c = c as usize;
+                            let bytes_needed = c.saturating_mul(it.size());
+                            let at = take(
+                                &mut off,
+                                bytes_needed,
+                                &format!("`{}` {k} `{n}` items", el.name),
+                            )?;
+                            if Some((ei, pi)) == lay.face {
+                                list.clear();
+                                for j in 0..c {
+                                    list.push(it.read(&body[at + j * it.size()..], enc));
+                                }
+                                polys.push((format!("byte {}", end + at), list.clone()));
+                            }
+                            vals.push(0.0);
+                        }
+                    }
+                }
+                if ei == vei {
+                    push_vertex(path, &mut mesh, &vals, vidx, &format!("vertex {k}"))?;
+                }
+            }
+        }
+        Ok((mesh, polys))
+    }
 }
 
 fn push_vertex(
