@@ -26,8 +26,11 @@ impl Poly<'_> {
     }
 }
 
+/// The orientation of `o`, `a`, `b` with an exact sign (Shewchuk's adaptive predicate, from
+/// `robust`): positive when counter-clockwise in a y-up frame, zero exactly when collinear.
 fn cross(o: Point2<f64>, a: Point2<f64>, b: Point2<f64>) -> f64 {
-    (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x)
+    let c = |p: Point2<f64>| robust::Coord { x: p.x, y: p.y };
+    robust::orient2d(c(o), c(a), c(b))
 }
 
 fn on_segment(p: Point2<f64>, a: Point2<f64>, b: Point2<f64>, eps2: f64) -> bool {
