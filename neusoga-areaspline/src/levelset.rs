@@ -33,21 +33,40 @@ impl std::hash::Hasher for IdHasher {
 type IdMap<V> = HashMap<i64, V, std::hash::BuildHasherDefault<IdHasher>>;
 
 /// Options of [`level_set_with`]. Defaults: 8 Newton steps, tolerance `1e-12` on
-/// `|value − level|`.
+/// `|value − level|`. Build with [`Default`] (also [`LevelSetOptions::DEFAULT`]) and the
+/// `with_*` builder methods.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LevelSetOptions {
     /// Newton steps per vertex (0 keeps the linear interpolation of marching squares).
+    /// Default: 8.
     pub newton_iterations: usize,
-    /// Stop once `|value − level|` is below this.
+    /// Stop once `|value − level|` is below this. Default: `1e-12`.
     pub tolerance: f64,
+}
+
+impl LevelSetOptions {
+    /// The defaults, as a constant.
+    pub const DEFAULT: Self = Self {
+        newton_iterations: 8,
+        tolerance: 1e-12,
+    };
+
+    /// Sets [`LevelSetOptions::newton_iterations`].
+    pub fn with_newton_iterations(mut self, value: usize) -> Self {
+        self.newton_iterations = value;
+        self
+    }
+
+    /// Sets [`LevelSetOptions::tolerance`].
+    pub fn with_tolerance(mut self, value: f64) -> Self {
+        self.tolerance = value;
+        self
+    }
 }
 
 impl Default for LevelSetOptions {
     fn default() -> Self {
-        LevelSetOptions {
-            newton_iterations: 8,
-            tolerance: 1e-12,
-        }
+        Self::DEFAULT
     }
 }
 
@@ -357,4 +376,23 @@ fn link_rings(starts: &[i64], next: &IdMap<i64>, placed: &IdMap<Point2<f64>>) ->
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn options_defaults_and_builders() {
+        assert_eq!(LevelSetOptions::DEFAULT, LevelSetOptions::default());
+        let o = LevelSetOptions::DEFAULT
+            .with_newton_iterations(0)
+            .with_tolerance(1e-6);
+        assert_eq!(o.newton_iterations, 0);
+        assert_eq!(o.tolerance, 1e-6);
+        assert_eq!(
+            LevelSetOptions::DEFAULT.with_newton_iterations(3).tolerance,
+            LevelSetOptions::DEFAULT.tolerance
+        );
+    }
 }

@@ -8,7 +8,8 @@ use ndarray::{Array2, ArrayView2};
 use crate::scene::check_distance;
 use crate::{Part, PerceptError, Scene, Segmentation, Segmenter};
 
-/// Options of [`PartSegmenter`].
+/// Options of [`PartSegmenter`]: public fields, a [`Default`] (also [`PartOptions::DEFAULT`])
+/// and `with_*` builder methods.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PartOptions {
     /// Two adjacent parts are merged when the pass between them — the highest EDT value along
@@ -16,23 +17,53 @@ pub struct PartOptions {
     /// `neck_fraction` × the larger of the two parts' core radii (their peak EDT). Below that
     /// the passage is a neck (a constriction relative to the bigger part) and the parts stay
     /// apart. Must lie in [0, 1]: 0 merges every touching pair (one part per component), 1
-    /// merges only parts whose passage is as wide as the larger core. Default `0.7`.
+    /// merges only parts whose passage is as wide as the larger core.
     ///
     /// (The larger radius is used, not the smaller: a limb attached to a body — a chair's leg on
     /// its seat — passes into the body at its own full width, so against its own radius it never
-    /// shows a neck.)
+    /// shows a neck.) Default: 0.7.
     pub neck_fraction: f64,
-    /// Merge parts without a neck between them (see `neck_fraction`). Default `true`; `false`
-    /// keeps the raw watershed basins, one per distinct seed.
+    /// Merge parts without a neck between them (see `neck_fraction`); `false` keeps the raw
+    /// watershed basins, one per distinct seed. Default: `true`.
     pub merge: bool,
+}
+
+impl PartOptions {
+    /// The defaults, as a constant.
+    pub const DEFAULT: Self = Self {
+        neck_fraction: 0.7,
+        merge: true,
+    };
+
+    /// Sets [`PartOptions::neck_fraction`].
+    pub fn with_neck_fraction(mut self, value: f64) -> Self {
+        self.neck_fraction = value;
+        self
+    }
+
+    /// Sets [`PartOptions::merge`].
+    pub fn with_merge(mut self, value: bool) -> Self {
+        self.merge = value;
+        self
+    }
+
+    /// Checks the options: `neck_fraction` in [0, 1].
+    pub fn validate(&self) -> Result<(), PerceptError> {
+        let frac = self.neck_fraction;
+        if !(0.0..=1.0).contains(&frac) {
+            return Err(PerceptError::InvalidOption {
+                name: "PartOptions::neck_fraction",
+                value: frac.to_string(),
+                reason: "must lie in [0, 1]",
+            });
+        }
+        Ok(())
+    }
 }
 
 impl Default for PartOptions {
     fn default() -> Self {
-        Self {
-            neck_fraction: 0.7,
-            merge: true,
-        }
+        Self::DEFAULT
     }
 }
 
@@ -124,14 +155,7 @@ fn find(parent: &mut [usize], mut x: usize) -> usize {
 
 impl Segmenter for PartSegmenter {
     fn segment(&mut self, scene: &Scene<'_>) -> Result<Segmentation, PerceptError> {
-        let frac = self.options.neck_fraction;
-        if !(0.0..=1.0).contains(&frac) {
-            return Err(PerceptError::InvalidOption {
-                name: "PartOptions::neck_fraction",
-                value: frac.to_string(),
-                reason: "must lie in [0, 1]",
-            });
-        }
+        self.options.validate()?;
         scene.validate()?;
         let dist = scene
             .distance
@@ -403,4 +427,24 @@ fn build_parts(
         }
     }
     Segmentation::new(parts, "parts", mask)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn options_defaults_builders_and_validation() {
+        assert_eq!(PartOptions::DEFAULT, PartOptions::default());
+        let o = PartOptions::DEFAULT
+            .with_neck_fraction(0.25)
+            .with_merge(false);
+        assert_eq!(o.neck_fraction, 0.25);
+        assert!(!o.merge);
+        assert!(o.validate().is_ok());
+        assert!(PartOptions::DEFAULT
+            .with_neck_fraction(1.5)
+            .validate()
+            .is_err());
+    }
 }

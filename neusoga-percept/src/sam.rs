@@ -94,46 +94,107 @@ pub enum PromptMode {
     AllCores,
 }
 
-/// Options of [`SamSegmenter`].
+/// Options of [`SamSegmenter`]: public fields, a [`Default`] (also [`SamOptions::DEFAULT`])
+/// and `with_*` builder methods.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SamOptions {
-    /// The ONNX Runtime shared library (`libonnxruntime.so*`). Default `None`: the path in the
+    /// The ONNX Runtime shared library (`libonnxruntime.so*`); `None` is the path in the
     /// `ORT_DYLIB_PATH` environment variable. The library is loaded once per process; later
-    /// segmenters reuse it.
+    /// segmenters reuse it. Default: `None`.
     pub runtime: Option<PathBuf>,
-    /// Prompting mode. Default [`PromptMode::Objects`].
+    /// Prompting mode. Default: [`PromptMode::Objects`].
     pub mode: PromptMode,
-    /// Pass the scene's negative prompts (voids) as negative points. Default `true`.
+    /// Pass the scene's negative prompts (voids) as negative points. Default: `true`.
     pub use_negatives: bool,
-    /// Logit threshold of the decoder's masks. Default `0.0` (SAM's).
+    /// Logit threshold of the decoder's masks (SAM's is 0). Must be finite. Default: `0.0`.
     pub mask_threshold: f32,
     /// In [`PromptMode::PerCore`], parts whose masks overlap with at least this IoU are one part.
-    /// In (0, 1]. Default `0.9`.
+    /// In (0, 1]. Default: `0.9`.
     pub duplicate_iou: f32,
-    /// Intersect every part with the scene mask. Default `true` (parts outside the observation
-    /// are meaningless to the later stages); `false` returns SAM's masks as they are.
+    /// Intersect every part with the scene mask (parts outside the observation are
+    /// meaningless to the later stages); `false` returns SAM's masks as they are.
+    /// Default: `true`.
     pub clip_to_mask: bool,
-    /// Intra-op threads of ONNX Runtime; 0 = ONNX Runtime's default (one per core). Default 0.
+    /// Intra-op threads of ONNX Runtime; 0 = ONNX Runtime's default (one per core). Default: 0.
     pub threads: usize,
     /// A folder of image embeddings shared by every run (see the `cache` module of this
     /// file: keyed by the image bytes and the model files' hashes, written atomically, a
-    /// corrupt or foreign entry ignored and rewritten). Default `None`: embeddings are kept
-    /// in memory for the last image only.
+    /// corrupt or foreign entry ignored and rewritten); `None` keeps embeddings in memory for
+    /// the last image only. Default: `None`.
     pub cache: Option<PathBuf>,
+}
+
+impl SamOptions {
+    /// The defaults, as a constant.
+    pub const DEFAULT: Self = Self {
+        runtime: None,
+        mode: PromptMode::Objects,
+        use_negatives: true,
+        mask_threshold: 0.0,
+        duplicate_iou: 0.9,
+        clip_to_mask: true,
+        threads: 0,
+        cache: None,
+    };
+
+    /// Sets [`SamOptions::runtime`].
+    pub fn with_runtime(mut self, value: Option<PathBuf>) -> Self {
+        self.runtime = value;
+        self
+    }
+
+    /// Sets [`SamOptions::mode`].
+    pub fn with_mode(mut self, value: PromptMode) -> Self {
+        self.mode = value;
+        self
+    }
+
+    /// Sets [`SamOptions::use_negatives`].
+    pub fn with_use_negatives(mut self, value: bool) -> Self {
+        self.use_negatives = value;
+        self
+    }
+
+    /// Sets [`SamOptions::mask_threshold`].
+    pub fn with_mask_threshold(mut self, value: f32) -> Self {
+        self.mask_threshold = value;
+        self
+    }
+
+    /// Sets [`SamOptions::duplicate_iou`].
+    pub fn with_duplicate_iou(mut self, value: f32) -> Self {
+        self.duplicate_iou = value;
+        self
+    }
+
+    /// Sets [`SamOptions::clip_to_mask`].
+    pub fn with_clip_to_mask(mut self, value: bool) -> Self {
+        self.clip_to_mask = value;
+        self
+    }
+
+    /// Sets [`SamOptions::threads`].
+    pub fn with_threads(mut self, value: usize) -> Self {
+        self.threads = value;
+        self
+    }
+
+    /// Sets [`SamOptions::cache`].
+    pub fn with_cache(mut self, value: Option<PathBuf>) -> Self {
+        self.cache = value;
+        self
+    }
+
+    /// Checks the options [`SamSegmenter::from_files`] refuses: `duplicate_iou` in (0, 1],
+    /// `mask_threshold` finite.
+    pub fn validate(&self) -> Result<(), PerceptError> {
+        check_options(self)
+    }
 }
 
 impl Default for SamOptions {
     fn default() -> Self {
-        Self {
-            runtime: None,
-            mode: PromptMode::Objects,
-            use_negatives: true,
-            mask_threshold: 0.0,
-            duplicate_iou: 0.9,
-            clip_to_mask: true,
-            threads: 0,
-            cache: None,
-        }
+        Self::DEFAULT
     }
 }
 
@@ -879,5 +940,32 @@ impl Segmenter for SamSegmenter {
     /// `partition`.
     fn steps(&self) -> Vec<Step> {
         self.steps.clone()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn options_defaults_builders_and_validation() {
+        assert_eq!(SamOptions::DEFAULT, SamOptions::default());
+        let o = SamOptions::DEFAULT
+            .with_mode(PromptMode::PerCore)
+            .with_threads(2)
+            .with_cache(Some(PathBuf::from("cache")));
+        assert_eq!(o.mode, PromptMode::PerCore);
+        assert_eq!(o.threads, 2);
+        assert_eq!(o.cache, Some(PathBuf::from("cache")));
+        assert!(o.use_negatives);
+        assert!(o.validate().is_ok());
+        assert!(SamOptions::DEFAULT
+            .with_duplicate_iou(0.0)
+            .validate()
+            .is_err());
+        assert!(SamOptions::DEFAULT
+            .with_mask_threshold(f32::NAN)
+            .validate()
+            .is_err());
     }
 }

@@ -220,13 +220,41 @@ impl SegmentationEntry {
     }
 }
 
-/// What to write.
+/// What to write: public fields, a [`Default`] (also [`OutputOptions::DEFAULT`]: every file of
+/// DESIGN §5, no world model) and `with_*` builder methods.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct OutputOptions {
-    /// Also write `model_world.json`, the model in world units.
+    /// Also write `model_world.json`, the model in world units. Default: `false`.
     pub world: bool,
-    /// Write only `report.json` (and `model.json`).
+    /// Write only `report.json` (and `model.json`). Default: `false`.
     pub reports_only: bool,
+}
+
+impl OutputOptions {
+    /// The defaults, as a constant: those of the command line without `--world` and
+    /// `--reports-only`.
+    pub const DEFAULT: Self = Self {
+        world: false,
+        reports_only: false,
+    };
+
+    /// Sets [`OutputOptions::world`].
+    pub fn with_world(mut self, value: bool) -> Self {
+        self.world = value;
+        self
+    }
+
+    /// Sets [`OutputOptions::reports_only`].
+    pub fn with_reports_only(mut self, value: bool) -> Self {
+        self.reports_only = value;
+        self
+    }
+}
+
+impl Default for OutputOptions {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
 }
 
 /// The rendered files of one observation.
@@ -294,5 +322,20 @@ impl RunFiles {
             artifacts::write_atomic(&dir.join(name), bytes)?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn options_defaults_and_builders() {
+        assert_eq!(OutputOptions::DEFAULT, OutputOptions::default());
+        let o = OutputOptions::DEFAULT
+            .with_world(true)
+            .with_reports_only(true);
+        assert!(o.world && o.reports_only);
+        assert!(!OutputOptions::DEFAULT.with_world(true).reports_only);
     }
 }

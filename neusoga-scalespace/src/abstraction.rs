@@ -11,47 +11,51 @@ use crate::trace::{trace, Connectivity, Contour, TraceOptions};
 
 /// All parameters of the geometry stage, with the paper's defaults.
 ///
-/// Construct with struct update syntax: `GeometryOptions { dp_tolerance: 0.5, ..Default::default() }`.
+/// Construct with struct update syntax: `GeometryOptions { dp_tolerance: 0.5, ..Default::default() }`,
+/// or from [`GeometryOptions::DEFAULT`] with the `with_*` builder methods.
 /// Lengths are in px (pixel coordinates, DESIGN §3), areas in px².
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GeometryOptions {
-    /// Foreground connectivity used by tracing. Default [`Connectivity::Eight`].
+    /// Foreground connectivity used by tracing. Default: [`Connectivity::Eight`].
     pub connectivity: Connectivity,
-    /// Arc-length spacing of the resampled contour before fusion, px. Default 1.0.
+    /// Arc-length spacing of the resampled contour before fusion, px. Must be finite and
+    /// `> 0`. Default: 1.0.
     pub resample_spacing: f64,
-    /// The coarse/fine fusion (σ_c = 6, σ_f = 1.5, τ = 2, σ_w = 3 by default).
+    /// The coarse/fine fusion (σ_c = 6, σ_f = 1.5, τ = 2, σ_w = 3 by default). Default:
+    /// [`FusionOptions::DEFAULT`].
     pub fusion: FusionOptions,
-    /// ε_DP: Douglas–Peucker tolerance, px. Default 0.8.
+    /// ε_DP: Douglas–Peucker tolerance, px. Default: 0.8.
     pub dp_tolerance: f64,
-    /// Traced rings with a perimeter below this are dropped (and reported), px. Default 6.0
-    /// (a 2×2 block has perimeter 6.83, a single pixel 2.83).
+    /// Traced rings with a perimeter below this are dropped (and reported), px (a 2×2 block
+    /// has perimeter 6.83, a single pixel 2.83). Default: 6.0.
     pub min_ring_length: f64,
-    /// Traced rings with |area| below this are dropped (and reported), px². Default 2.0
-    /// (a single pixel's mid-edge ring has area 0.5, a 2×2 block 3.5).
+    /// Traced rings with |area| below this are dropped (and reported), px² (a single pixel's
+    /// mid-edge ring has area 0.5, a 2×2 block 3.5). Default: 2.0.
     pub min_ring_area: f64,
     /// Add vertices where simplified rings would self-intersect, touch or cross each other, or
-    /// collapse (default `true`). With `false` the output is plain per-ring DP.
+    /// collapse. With `false` the output is plain per-ring DP. Default: `true`.
     pub prevent_crossings: bool,
     /// Rings enclosing at most this |area| (px², of the traced ring) keep their traced contour
-    /// as the control polygon, neither smoothed nor simplified. Default 0 (off: the paper's
+    /// as the control polygon, neither smoothed nor simplified; 0 is off (the paper's
     /// method). Smoothing shrinks tiny rings to a point and DP turns a one-pixel ring into a
     /// triangle through the pixel's centre, which the area spline then fills; the traced ring
     /// keeps every enclosed pixel centre ≥ 0.35 px inside. The pipeline's error-bounded mode
-    /// uses 4.0 (a single pixel encloses 0.5, a 2×2 block 3.5).
+    /// uses 4.0 (a single pixel encloses 0.5, a 2×2 block 3.5). Default: 0.0.
     #[serde(default = "default_keep_traced_area")]
     pub keep_traced_area: f64,
     /// Rings whose mean width `2·|area| / perimeter` (px, of the traced ring) is at most this
-    /// keep their traced contour too. Default 0 (off). One-pixel-wide slits and strokes, also
+    /// keep their traced contour too; 0 is off. One-pixel-wide slits and strokes, also
     /// diagonal staircases, have a mean width of 1–1.4: smoothing and DP pinch them at pixel
     /// centres, which splits or breaks them in the area spline. The pipeline's error-bounded
-    /// mode uses 1.5.
+    /// mode uses 1.5. Default: 0.0.
     #[serde(default = "default_keep_traced_width")]
     pub keep_traced_width: f64,
     /// A control polygon must keep at least this fraction of its traced ring's |area|, else the
-    /// ring falls back (hybrid → fine → traced curve) and gains vertices until it does. Default 0
-    /// (off: only collapse below `min(|area|/4, min_ring_area)` is prevented). Smoothing shrinks
-    /// rings a few σ across to a fraction of their area, and the area spline then fills such
-    /// holes; the pipeline's error-bounded mode uses 0.75.
+    /// ring falls back (hybrid → fine → traced curve) and gains vertices until it does; 0 is
+    /// off (only collapse below `min(|area|/4, min_ring_area)` is prevented). Must lie in
+    /// `[0, 1)`. Smoothing shrinks rings a few σ across to a fraction of their area, and the
+    /// area spline then fills such holes; the pipeline's error-bounded mode uses 0.75.
+    /// Default: 0.0.
     #[serde(default)]
     pub min_area_ratio: f64,
 }
@@ -65,6 +69,80 @@ fn default_keep_traced_width() -> f64 {
 }
 
 impl GeometryOptions {
+    /// The paper's defaults, as a constant.
+    pub const DEFAULT: Self = Self {
+        connectivity: Connectivity::Eight,
+        resample_spacing: 1.0,
+        fusion: FusionOptions::DEFAULT,
+        dp_tolerance: 0.8,
+        min_ring_length: 6.0,
+        min_ring_area: 2.0,
+        prevent_crossings: true,
+        keep_traced_area: 0.0,
+        keep_traced_width: 0.0,
+        min_area_ratio: 0.0,
+    };
+
+    /// Sets [`GeometryOptions::connectivity`].
+    pub fn with_connectivity(mut self, value: Connectivity) -> Self {
+        self.connectivity = value;
+        self
+    }
+
+    /// Sets [`GeometryOptions::resample_spacing`].
+    pub fn with_resample_spacing(mut self, value: f64) -> Self {
+        self.resample_spacing = value;
+        self
+    }
+
+    /// Sets [`GeometryOptions::fusion`].
+    pub fn with_fusion(mut self, value: FusionOptions) -> Self {
+        self.fusion = value;
+        self
+    }
+
+    /// Sets [`GeometryOptions::dp_tolerance`].
+    pub fn with_dp_tolerance(mut self, value: f64) -> Self {
+        self.dp_tolerance = value;
+        self
+    }
+
+    /// Sets [`GeometryOptions::min_ring_length`].
+    pub fn with_min_ring_length(mut self, value: f64) -> Self {
+        self.min_ring_length = value;
+        self
+    }
+
+    /// Sets [`GeometryOptions::min_ring_area`].
+    pub fn with_min_ring_area(mut self, value: f64) -> Self {
+        self.min_ring_area = value;
+        self
+    }
+
+    /// Sets [`GeometryOptions::prevent_crossings`].
+    pub fn with_prevent_crossings(mut self, value: bool) -> Self {
+        self.prevent_crossings = value;
+        self
+    }
+
+    /// Sets [`GeometryOptions::keep_traced_area`].
+    pub fn with_keep_traced_area(mut self, value: f64) -> Self {
+        self.keep_traced_area = value;
+        self
+    }
+
+    /// Sets [`GeometryOptions::keep_traced_width`].
+    pub fn with_keep_traced_width(mut self, value: f64) -> Self {
+        self.keep_traced_width = value;
+        self
+    }
+
+    /// Sets [`GeometryOptions::min_area_ratio`].
+    pub fn with_min_area_ratio(mut self, value: f64) -> Self {
+        self.min_area_ratio = value;
+        self
+    }
+
     /// The smallest |area| a control polygon of a traced ring of signed area `area` may have:
     /// `max(min(|area|/4, min_ring_area), min_area_ratio·|area|)`.
     pub fn min_control_area(&self, area: f64) -> f64 {
@@ -87,18 +165,7 @@ impl GeometryOptions {
 
 impl Default for GeometryOptions {
     fn default() -> Self {
-        GeometryOptions {
-            connectivity: Connectivity::Eight,
-            resample_spacing: 1.0,
-            fusion: FusionOptions::default(),
-            dp_tolerance: 0.8,
-            min_ring_length: 6.0,
-            min_ring_area: 2.0,
-            prevent_crossings: true,
-            keep_traced_area: default_keep_traced_area(),
-            keep_traced_width: default_keep_traced_width(),
-            min_area_ratio: 0.0,
-        }
+        Self::DEFAULT
     }
 }
 
@@ -499,4 +566,44 @@ fn contour_deviation(cu: &Curve, traced: &[Point2<f64>]) -> f64 {
         s += (traced[(j + 1) % traced.len()] - traced[j]).norm();
     }
     cu.deviation_of(traced, &pos)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn options_defaults_builders_and_validation() {
+        assert_eq!(GeometryOptions::DEFAULT, GeometryOptions::default());
+        assert_eq!(FusionOptions::DEFAULT, FusionOptions::default());
+        assert_eq!(TraceOptions::DEFAULT, TraceOptions::default());
+
+        let t = TraceOptions::DEFAULT.with_connectivity(Connectivity::Four);
+        assert_eq!(t.connectivity, Connectivity::Four);
+
+        let f = FusionOptions::DEFAULT.with_tau(0.5).with_sigma_fine(1.0);
+        assert_eq!(f.tau, 0.5);
+        assert_eq!(f.sigma_fine, 1.0);
+        assert_eq!(f.sigma_coarse, FusionOptions::DEFAULT.sigma_coarse);
+        assert!(f.validate().is_ok());
+        assert!(FusionOptions::DEFAULT
+            .with_sigma_weight(-1.0)
+            .validate()
+            .is_err());
+
+        let g = GeometryOptions::DEFAULT
+            .with_dp_tolerance(0.5)
+            .with_prevent_crossings(false)
+            .with_fusion(f)
+            .with_min_area_ratio(0.75);
+        assert_eq!(g.dp_tolerance, 0.5);
+        assert!(!g.prevent_crossings);
+        assert_eq!(g.fusion, f);
+        assert_eq!(g.min_area_ratio, 0.75);
+        assert!(g.validate().is_ok());
+        assert!(GeometryOptions::DEFAULT
+            .with_resample_spacing(0.0)
+            .validate()
+            .is_err());
+    }
 }

@@ -382,30 +382,59 @@ fn from_odd(sm: &[Complex64], line: &[Complex64], arc: &[Point2<f64>]) -> Vec<Po
 ///
 /// Defaults are the paper's preset (`σ_c = 6`, `σ_f = 1.5`, `τ = 2`, `σ_w = 3`), chosen there for
 /// 512² canvases. The pipeline's error-bounded mode sets `tau` from a maximum boundary error.
+/// Build with [`Default`] (also [`FusionOptions::DEFAULT`]) and the `with_*` builder methods.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FusionOptions {
-    /// σ_c: coarse Gaussian, px of arc length. Default 6.0.
+    /// σ_c: coarse Gaussian, px of arc length. Default: 6.0.
     pub sigma_coarse: f64,
-    /// σ_f: fine Gaussian, px of arc length. Default 1.5.
+    /// σ_f: fine Gaussian, px of arc length. Default: 1.5.
     pub sigma_fine: f64,
-    /// τ: where `ε(t) = |C_coarse − C_fine| > τ` (px) the contour is marked as detail. Default 2.0.
+    /// τ: where `ε(t) = |C_coarse − C_fine| > τ` (px) the contour is marked as detail.
+    /// Default: 2.0.
     pub tau: f64,
-    /// σ_w: Gaussian smoothing of the detail mask `M(t)`, in samples. Default 3.0.
+    /// σ_w: Gaussian smoothing of the detail mask `M(t)`, in samples. Default: 3.0.
     pub sigma_weight: f64,
 }
 
 impl Default for FusionOptions {
     fn default() -> Self {
-        FusionOptions {
-            sigma_coarse: 6.0,
-            sigma_fine: 1.5,
-            tau: 2.0,
-            sigma_weight: 3.0,
-        }
+        Self::DEFAULT
     }
 }
 
 impl FusionOptions {
+    /// The paper's preset, as a constant.
+    pub const DEFAULT: Self = Self {
+        sigma_coarse: 6.0,
+        sigma_fine: 1.5,
+        tau: 2.0,
+        sigma_weight: 3.0,
+    };
+
+    /// Sets [`FusionOptions::sigma_coarse`].
+    pub fn with_sigma_coarse(mut self, value: f64) -> Self {
+        self.sigma_coarse = value;
+        self
+    }
+
+    /// Sets [`FusionOptions::sigma_fine`].
+    pub fn with_sigma_fine(mut self, value: f64) -> Self {
+        self.sigma_fine = value;
+        self
+    }
+
+    /// Sets [`FusionOptions::tau`].
+    pub fn with_tau(mut self, value: f64) -> Self {
+        self.tau = value;
+        self
+    }
+
+    /// Sets [`FusionOptions::sigma_weight`].
+    pub fn with_sigma_weight(mut self, value: f64) -> Self {
+        self.sigma_weight = value;
+        self
+    }
+
     /// Checks every field (all finite and ≥ 0).
     pub fn validate(&self) -> Result<(), GeomError> {
         check_nonneg("fusion.sigma_coarse", self.sigma_coarse)?;

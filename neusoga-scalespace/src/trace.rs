@@ -31,11 +31,31 @@ pub enum Connectivity {
     Eight,
 }
 
-/// Options of [`trace`].
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+/// Options of [`trace`]: public fields, a [`Default`] (also [`TraceOptions::DEFAULT`]) and
+/// `with_*` builder methods.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct TraceOptions {
-    /// Foreground connectivity. Default [`Connectivity::Eight`].
+    /// Foreground connectivity. Default: [`Connectivity::Eight`].
     pub connectivity: Connectivity,
+}
+
+impl TraceOptions {
+    /// The defaults, as a constant.
+    pub const DEFAULT: Self = Self {
+        connectivity: Connectivity::Eight,
+    };
+
+    /// Sets [`TraceOptions::connectivity`].
+    pub fn with_connectivity(mut self, value: Connectivity) -> Self {
+        self.connectivity = value;
+        self
+    }
+}
+
+impl Default for TraceOptions {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
 }
 
 /// One traced boundary ring.

@@ -90,40 +90,81 @@ impl Connectivity {
 }
 
 /// Options of the topological abstraction, in the style of lyon's `FillOptions`: build with
-/// `TopologyOptions::default()` and override fields.
+/// `TopologyOptions::default()` (also [`TopologyOptions::DEFAULT`]) and override fields or use
+/// the `with_*` builder methods.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TopologyOptions {
-    /// Foreground connectivity. Default [`Connectivity::Eight`].
+    /// Foreground connectivity. Default: [`Connectivity::Eight`].
     pub connectivity: Connectivity,
     /// Minimum distance in pixels between the centres of two cores of the same component.
-    /// Default 8.0 (the authors' demo). Must be finite and `>= 0`.
+    /// Must be finite and `>= 0`. The default is the authors' demo's. Default: 8.0.
     pub min_core_distance: f64,
     /// Relative threshold: maxima with a radius below `core_threshold × (largest radius)` are
-    /// dropped, except each component's deepest point. Default 0.05. Must lie in `[0, 1]`.
+    /// dropped, except each component's deepest point. Must lie in `[0, 1]`. Default: 0.05.
     pub core_threshold: f64,
     /// Drop a core whose centre lies inside the disc of a kept core (kept cores are processed
-    /// from the largest radius down, so the kept one is never smaller). Default `true`.
+    /// from the largest radius down, so the kept one is never smaller). Default: `true`.
     pub suppress_inside_discs: bool,
-    /// Compute the medial axis ([`Topology::medial_axis`]). Default `false`.
+    /// Compute the medial axis ([`Topology::medial_axis`]). Default: `false`.
     pub medial_axis: bool,
-    /// Medial-axis parameters, used when `medial_axis` is set.
+    /// Medial-axis parameters, used when `medial_axis` is set. Default:
+    /// [`MedialOptions::DEFAULT`].
     pub medial: MedialOptions,
 }
 
 impl Default for TopologyOptions {
     fn default() -> Self {
-        Self {
-            connectivity: Connectivity::Eight,
-            min_core_distance: 8.0,
-            core_threshold: 0.05,
-            suppress_inside_discs: true,
-            medial_axis: false,
-            medial: MedialOptions::default(),
-        }
+        Self::DEFAULT
     }
 }
 
 impl TopologyOptions {
+    /// The defaults, as a constant.
+    pub const DEFAULT: Self = Self {
+        connectivity: Connectivity::Eight,
+        min_core_distance: 8.0,
+        core_threshold: 0.05,
+        suppress_inside_discs: true,
+        medial_axis: false,
+        medial: MedialOptions::DEFAULT,
+    };
+
+    /// Sets [`TopologyOptions::connectivity`].
+    pub fn with_connectivity(mut self, value: Connectivity) -> Self {
+        self.connectivity = value;
+        self
+    }
+
+    /// Sets [`TopologyOptions::min_core_distance`].
+    pub fn with_min_core_distance(mut self, value: f64) -> Self {
+        self.min_core_distance = value;
+        self
+    }
+
+    /// Sets [`TopologyOptions::core_threshold`].
+    pub fn with_core_threshold(mut self, value: f64) -> Self {
+        self.core_threshold = value;
+        self
+    }
+
+    /// Sets [`TopologyOptions::suppress_inside_discs`].
+    pub fn with_suppress_inside_discs(mut self, value: bool) -> Self {
+        self.suppress_inside_discs = value;
+        self
+    }
+
+    /// Sets [`TopologyOptions::medial_axis`].
+    pub fn with_medial_axis(mut self, value: bool) -> Self {
+        self.medial_axis = value;
+        self
+    }
+
+    /// Sets [`TopologyOptions::medial`].
+    pub fn with_medial(mut self, value: MedialOptions) -> Self {
+        self.medial = value;
+        self
+    }
+
     /// Checks every field's range.
     pub fn validate(&self) -> Result<(), TopoError> {
         let d = self.min_core_distance;
@@ -640,5 +681,35 @@ mod tests {
         assert_eq!(runs.component_at(1, 39), Some(0));
         assert_eq!(runs.component_at(1, 40), None);
         assert_eq!(runs.component_at(3, 0), None);
+    }
+
+    #[test]
+    fn options_defaults_builders_and_validation() {
+        assert_eq!(TopologyOptions::DEFAULT, TopologyOptions::default());
+        assert_eq!(MedialOptions::DEFAULT, MedialOptions::default());
+        let o = TopologyOptions::DEFAULT
+            .with_connectivity(Connectivity::Four)
+            .with_core_threshold(0.25)
+            .with_medial_axis(true)
+            .with_medial(MedialOptions::DEFAULT.with_prune(0.5));
+        assert_eq!(o.connectivity, Connectivity::Four);
+        assert_eq!(o.core_threshold, 0.25);
+        assert!(o.medial_axis);
+        assert_eq!(o.medial.prune, 0.5);
+        assert_eq!(
+            o.min_core_distance,
+            TopologyOptions::DEFAULT.min_core_distance
+        );
+        assert!(o.validate().is_ok());
+        let m = MedialOptions::DEFAULT.with_min_separation(3.0);
+        assert_eq!(m.min_separation, 3.0);
+        assert!(TopologyOptions::DEFAULT
+            .with_min_core_distance(-1.0)
+            .validate()
+            .is_err());
+        assert!(MedialOptions::DEFAULT
+            .with_min_separation(0.5)
+            .validate()
+            .is_err());
     }
 }

@@ -8,33 +8,49 @@ use crate::cores::pixel_center;
 use crate::voids::central;
 use crate::TopoError;
 
-/// Parameters of [`medial_axis`].
+/// Parameters of [`medial_axis`]: public fields, a [`Default`] (also
+/// [`MedialOptions::DEFAULT`]) and `with_*` builder methods.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MedialOptions {
     /// Two 4-adjacent foreground pixels whose nearest background pixels lie more than this many
     /// pixels apart straddle the ridge; the one nearer the bisector of those background pixels
-    /// joins the axis (Hesselink & Roerdink's integer medial axis). Default 2.0; must be finite
-    /// and `>= 1`. One-pixel-wide strokes are on the axis whatever this value.
+    /// joins the axis (Hesselink & Roerdink's integer medial axis). Must be finite and `>= 1`.
+    /// One-pixel-wide strokes are on the axis whatever this value. Default: 2.0.
     pub min_separation: f64,
     /// A spur (a branch from an end point to a branch point) is removed when its Euclidean
     /// length along the pixels is below `prune × (EDT at the branch point)`, or when the maximal
     /// disc at its end point lies inside the branch point's disc grown by 1.5 px (the end adds
     /// nothing to the shape the discs describe). Boundary noise makes
     /// spurs shorter than the local radius; real corners of a shape give branches of about
-    /// `√2 ×` radius. Default 1.0; must be finite and `>= 0` (0 keeps every spur).
+    /// `√2 ×` radius. Must be finite and `>= 0` (0 keeps every spur). Default: 1.0.
     pub prune: f64,
 }
 
 impl Default for MedialOptions {
     fn default() -> Self {
-        Self {
-            min_separation: 2.0,
-            prune: 1.0,
-        }
+        Self::DEFAULT
     }
 }
 
 impl MedialOptions {
+    /// The defaults, as a constant.
+    pub const DEFAULT: Self = Self {
+        min_separation: 2.0,
+        prune: 1.0,
+    };
+
+    /// Sets [`MedialOptions::min_separation`].
+    pub fn with_min_separation(mut self, value: f64) -> Self {
+        self.min_separation = value;
+        self
+    }
+
+    /// Sets [`MedialOptions::prune`].
+    pub fn with_prune(mut self, value: f64) -> Self {
+        self.prune = value;
+        self
+    }
+
     /// Checks the ranges of the fields.
     pub fn validate(&self) -> Result<(), TopoError> {
         if !self.min_separation.is_finite() || self.min_separation < 1.0 {

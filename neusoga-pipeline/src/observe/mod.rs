@@ -247,73 +247,150 @@ pub enum Instances {
 }
 
 /// How point clouds become solid silhouettes (see the module documentation for the rule).
+/// Build with [`Default`] (also [`PointOptions::DEFAULT`]) and the `with_*` builder methods.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PointOptions {
-    /// Quantile of the 3-D nearest-neighbour distances taken as the point spacing δ.
-    /// Default 0.9.
+    /// Quantile of the 3-D nearest-neighbour distances taken as the point spacing δ, in
+    /// `[0, 1]`. Default: 0.9.
     pub spacing_quantile: f64,
-    /// Splat radius = `splat_factor · δ` (px). Default 0.0.
+    /// Splat radius = `splat_factor · δ` (px). Default: 0.0.
     pub splat_factor: f64,
-    /// Closing radius = `closing_factor · δ` (px, at least 1). Default 2.0.
+    /// Closing radius = `closing_factor · δ` (px, at least 1). Default: 2.0.
     pub closing_factor: f64,
-    /// Enclosed holes with an inscribed radius up to `hole_factor · δ` (px) are filled.
-    /// Default 3.0; 0 disables.
+    /// Enclosed holes with an inscribed radius up to `hole_factor · δ` (px) are filled; 0
+    /// disables. Default: 3.0.
     pub hole_factor: f64,
-    /// A fixed hole radius in pixels instead of the rule. Default `None`.
+    /// A fixed hole radius in pixels instead of the rule (finite, `>= 0`). Default: `None`.
     pub hole_radius: Option<f64>,
-    /// A fixed splat radius in pixels instead of the rule. Default `None`.
+    /// A fixed splat radius in pixels instead of the rule (finite, `>= 0`). Default: `None`.
     pub splat_radius: Option<f64>,
-    /// A fixed closing radius in pixels instead of the rule. Default `None`.
+    /// A fixed closing radius in pixels instead of the rule (finite, `>= 0`). Default: `None`.
     pub closing_radius: Option<f64>,
+}
+
+impl PointOptions {
+    /// The defaults, as a constant.
+    pub const DEFAULT: Self = Self {
+        spacing_quantile: 0.9,
+        splat_factor: 0.0,
+        closing_factor: 2.0,
+        hole_factor: 3.0,
+        hole_radius: None,
+        splat_radius: None,
+        closing_radius: None,
+    };
+
+    /// Sets [`PointOptions::spacing_quantile`].
+    pub fn with_spacing_quantile(mut self, value: f64) -> Self {
+        self.spacing_quantile = value;
+        self
+    }
+
+    /// Sets [`PointOptions::splat_factor`].
+    pub fn with_splat_factor(mut self, value: f64) -> Self {
+        self.splat_factor = value;
+        self
+    }
+
+    /// Sets [`PointOptions::closing_factor`].
+    pub fn with_closing_factor(mut self, value: f64) -> Self {
+        self.closing_factor = value;
+        self
+    }
+
+    /// Sets [`PointOptions::hole_factor`].
+    pub fn with_hole_factor(mut self, value: f64) -> Self {
+        self.hole_factor = value;
+        self
+    }
+
+    /// Sets [`PointOptions::hole_radius`].
+    pub fn with_hole_radius(mut self, value: Option<f64>) -> Self {
+        self.hole_radius = value;
+        self
+    }
+
+    /// Sets [`PointOptions::splat_radius`].
+    pub fn with_splat_radius(mut self, value: Option<f64>) -> Self {
+        self.splat_radius = value;
+        self
+    }
+
+    /// Sets [`PointOptions::closing_radius`].
+    pub fn with_closing_radius(mut self, value: Option<f64>) -> Self {
+        self.closing_radius = value;
+        self
+    }
+
+    /// Checks the ranges the point-cloud projection refuses: the fixed radii finite and
+    /// `>= 0`, `spacing_quantile` in `[0, 1]` (the same errors as [`load`] of a point cloud).
+    pub fn validate(&self) -> Result<(), ObserveError> {
+        for (name, v) in [
+            ("points.splat_radius", self.splat_radius),
+            ("points.closing_radius", self.closing_radius),
+            ("points.hole_radius", self.hole_radius),
+        ] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v >= 0.0) {
+                    return Err(ObserveError::InvalidOption {
+                        option: name.into(),
+                        message: format!("expected a finite radius >= 0 px, found {v}"),
+                    });
+                }
+            }
+        }
+        if !(self.spacing_quantile.is_finite() && (0.0..=1.0).contains(&self.spacing_quantile)) {
+            return Err(ObserveError::InvalidOption {
+                option: "points.spacing_quantile".into(),
+                message: format!("expected 0..=1, found {}", self.spacing_quantile),
+            });
+        }
+        Ok(())
+    }
 }
 
 impl Default for PointOptions {
     fn default() -> Self {
-        PointOptions {
-            spacing_quantile: 0.9,
-            splat_factor: 0.0,
-            closing_factor: 2.0,
-            hole_factor: 3.0,
-            hole_radius: None,
-            splat_radius: None,
-            closing_radius: None,
-        }
+        Self::DEFAULT
     }
 }
 
-/// Options of [`load`]. Every field has a documented default ([`Default`]).
+/// Options of [`load`]. Every field has a documented default ([`Default`]); build with it and
+/// the `with_*` builder methods. (No `DEFAULT` constant: the default `views` is a non-empty
+/// `Vec`, which a constant cannot hold.)
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObserveOptions {
-    /// Canvas side in pixels for 3-D inputs. Default 512.
+    /// Canvas side in pixels for 3-D inputs, in `1..=32768`. Default: 512.
     pub resolution: usize,
-    /// Views for 3-D inputs, one observation each. Default `[View::Xy]`.
+    /// Views for 3-D inputs, one observation each. Default: `[View::Xy]`.
     pub views: Vec<View>,
     /// Margin on each side of the canvas as a fraction of `resolution`, in `[0, 0.5)`.
-    /// Default 0.05.
+    /// Default: 0.05.
     pub margin: f64,
-    /// How the projection is placed on the canvas. Default [`Fit::Bounds`].
+    /// How the projection is placed on the canvas. Default: [`Fit::Bounds`].
     pub fit: Fit,
-    /// Mask images: a pixel is object when its luma (or alpha) is `> threshold`. Default 127.
+    /// Mask images: a pixel is object when its luma (or alpha) is `> threshold`. Default: 127.
     pub threshold: u8,
     /// Mask images: use the alpha channel when there is one that is not uniformly opaque.
-    /// Default `true`.
+    /// Default: `true`.
     pub use_alpha: bool,
-    /// Flip object and background of mask images. Default `false`.
+    /// Flip object and background of mask images. Default: `false`.
     pub invert: bool,
-    /// Point-cloud splatting and closing.
+    /// Point-cloud splatting and closing. Default: [`PointOptions::DEFAULT`].
     pub points: PointOptions,
-    /// COCO selection. Default [`CocoSelection::None`].
+    /// COCO selection. Default: [`CocoSelection::None`].
     pub coco: CocoSelection,
     /// An RGB image to attach (same size as the mask). For COCO this may also be a directory,
-    /// then the annotation's `file_name` is looked up in it. Default `None`.
+    /// then the annotation's `file_name` is looked up in it. Default: `None`.
     pub image: Option<PathBuf>,
-    /// Force a format instead of guessing from the extension. Default `None`.
+    /// Force a format instead of guessing from the extension. Default: `None`.
     pub format: Option<Format>,
-    /// Largest accepted image side in pixels (checked from the header). Default 16384.
+    /// Largest accepted image side in pixels (checked from the header). Default: 16384.
     pub max_image_side: u32,
-    /// Largest accepted image area in pixels. Default 64 Mi (67 108 864).
+    /// Largest accepted image area in pixels. Default: 64 Mi (67 108 864).
     pub max_image_pixels: u64,
-    /// Largest decoder allocation in bytes ([`image::Limits::max_alloc`]). Default 1 GiB.
+    /// Largest decoder allocation in bytes ([`image::Limits::max_alloc`]). Default: 1 GiB
+    /// (1 073 741 824).
     pub max_image_bytes: u64,
 }
 
@@ -335,6 +412,115 @@ impl Default for ObserveOptions {
             max_image_pixels: 64 << 20,
             max_image_bytes: 1 << 30,
         }
+    }
+}
+
+impl ObserveOptions {
+    /// Sets [`ObserveOptions::resolution`].
+    pub fn with_resolution(mut self, value: usize) -> Self {
+        self.resolution = value;
+        self
+    }
+
+    /// Sets [`ObserveOptions::views`].
+    pub fn with_views(mut self, value: Vec<View>) -> Self {
+        self.views = value;
+        self
+    }
+
+    /// Sets [`ObserveOptions::margin`].
+    pub fn with_margin(mut self, value: f64) -> Self {
+        self.margin = value;
+        self
+    }
+
+    /// Sets [`ObserveOptions::fit`].
+    pub fn with_fit(mut self, value: Fit) -> Self {
+        self.fit = value;
+        self
+    }
+
+    /// Sets [`ObserveOptions::threshold`].
+    pub fn with_threshold(mut self, value: u8) -> Self {
+        self.threshold = value;
+        self
+    }
+
+    /// Sets [`ObserveOptions::use_alpha`].
+    pub fn with_use_alpha(mut self, value: bool) -> Self {
+        self.use_alpha = value;
+        self
+    }
+
+    /// Sets [`ObserveOptions::invert`].
+    pub fn with_invert(mut self, value: bool) -> Self {
+        self.invert = value;
+        self
+    }
+
+    /// Sets [`ObserveOptions::points`].
+    pub fn with_points(mut self, value: PointOptions) -> Self {
+        self.points = value;
+        self
+    }
+
+    /// Sets [`ObserveOptions::coco`].
+    pub fn with_coco(mut self, value: CocoSelection) -> Self {
+        self.coco = value;
+        self
+    }
+
+    /// Sets [`ObserveOptions::image`].
+    pub fn with_image(mut self, value: Option<PathBuf>) -> Self {
+        self.image = value;
+        self
+    }
+
+    /// Sets [`ObserveOptions::format`].
+    pub fn with_format(mut self, value: Option<Format>) -> Self {
+        self.format = value;
+        self
+    }
+
+    /// Sets [`ObserveOptions::max_image_side`].
+    pub fn with_max_image_side(mut self, value: u32) -> Self {
+        self.max_image_side = value;
+        self
+    }
+
+    /// Sets [`ObserveOptions::max_image_pixels`].
+    pub fn with_max_image_pixels(mut self, value: u64) -> Self {
+        self.max_image_pixels = value;
+        self
+    }
+
+    /// Sets [`ObserveOptions::max_image_bytes`].
+    pub fn with_max_image_bytes(mut self, value: u64) -> Self {
+        self.max_image_bytes = value;
+        self
+    }
+
+    /// Checks the ranges the 3-D projection refuses: `resolution` in `1..=32768`, `margin`
+    /// in `[0, 0.5)`, and [`PointOptions::validate`] (the same errors as [`load`] of a point
+    /// cloud or mesh).
+    pub fn validate(&self) -> Result<(), ObserveError> {
+        let resolution = self.resolution;
+        if resolution == 0 || resolution > 1 << 15 {
+            return Err(ObserveError::InvalidOption {
+                option: "resolution".into(),
+                message: format!("expected 1..=32768 pixels, found {resolution}"),
+            });
+        }
+        let margin = self.margin;
+        if !(margin.is_finite() && (0.0..0.5).contains(&margin)) {
+            return Err(ObserveError::InvalidOption {
+                option: "margin".into(),
+                message: format!(
+                    "expected a fraction of the resolution in [0, 0.5), found {margin}"
+                ),
+            });
+        }
+        self.points.validate()
     }
 }
 
@@ -486,5 +672,49 @@ pub fn load(path: &Path, opts: &ObserveOptions) -> Result<Vec<Observation>, Obse
                 .collect()
         }
         Format::Coco => coco::load_coco(path, opts),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn options_defaults_builders_and_validation() {
+        assert_eq!(PointOptions::DEFAULT, PointOptions::default());
+        let p = PointOptions::DEFAULT
+            .with_closing_factor(1.5)
+            .with_hole_radius(Some(4.0));
+        assert_eq!(p.closing_factor, 1.5);
+        assert_eq!(p.hole_radius, Some(4.0));
+        assert!(p.validate().is_ok());
+        assert!(PointOptions::DEFAULT
+            .with_spacing_quantile(1.5)
+            .validate()
+            .is_err());
+        assert!(PointOptions::DEFAULT
+            .with_splat_radius(Some(-1.0))
+            .validate()
+            .is_err());
+
+        let o = ObserveOptions::default()
+            .with_resolution(256)
+            .with_views(View::PRINCIPAL.to_vec())
+            .with_invert(true)
+            .with_points(p.clone());
+        assert_eq!(o.resolution, 256);
+        assert_eq!(o.views, View::PRINCIPAL.to_vec());
+        assert!(o.invert);
+        assert_eq!(o.points, p);
+        assert_eq!(o.margin, ObserveOptions::default().margin);
+        assert!(o.validate().is_ok());
+        assert!(ObserveOptions::default()
+            .with_margin(0.5)
+            .validate()
+            .is_err());
+        assert!(ObserveOptions::default()
+            .with_resolution(0)
+            .validate()
+            .is_err());
     }
 }

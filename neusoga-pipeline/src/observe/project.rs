@@ -579,26 +579,7 @@ fn splat_radii(
     opts: &ObserveOptions,
 ) -> Result<SplatRadii, ObserveError> {
     let po = &opts.points;
-    for (name, v) in [
-        ("points.splat_radius", po.splat_radius),
-        ("points.closing_radius", po.closing_radius),
-        ("points.hole_radius", po.hole_radius),
-    ] {
-        if let Some(v) = v {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(ObserveError::InvalidOption {
-                    option: name.into(),
-                    message: format!("expected a finite radius >= 0 px, found {v}"),
-                });
-            }
-        }
-    }
-    if !(po.spacing_quantile.is_finite() && (0.0..=1.0).contains(&po.spacing_quantile)) {
-        return Err(ObserveError::InvalidOption {
-            option: "points.spacing_quantile".into(),
-            message: format!("expected 0..=1, found {}", po.spacing_quantile),
-        });
-    }
+    po.validate()?;
     let mut nn = nearest_neighbor_distances(points, 4096);
     let px_per_input = proj.pixels_per_unit / proj.normalization.scale;
     let spacing = if nn.is_empty() {
