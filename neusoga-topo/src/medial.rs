@@ -415,19 +415,52 @@ fn graph(g: &Grid, edt: ArrayView2<f32>) -> MedialAxis {
         .filter(|&i| g.on[i])
         .map(|i| [i / cols, i % cols])
         .collect();
-    // Node id per pixel.
+    let (mut node_of, mut nodes) = find_nodes(g, edt);
+    let mut visited = vec![false; n];
+    let mut edges = node_edges(g, &nodes, &node_of, &mut visited);
+    // Loops without nodes.
+    for i in 0..n {
+        if !g.on[i] || visited[i] || node_of[i] != usize::MAX {
+            continue;
+        }
+        let id = nodes.len();
+        node_of[i] = id;
+        nodes.push(node(edt, MedialNodeKind::Loop, vec![[i / cols, i % cols]]));
+        let first = g
+            .neighbours(i)
+            .find(|&k| !visited[k] && node_of[k] == usize::MAX);
+        if let Some(k) = first {
+            if let Some(e) = walk(g, &node_of, (id, i, k), &mut visited) {
+                edges.push(e);
+            }
+        }
+    }
+    MedialAxis {
+        pixels,
+        nodes,
+        edges,
+    }
+}
+
+/// The node of `members` (pixels `[row, col]`): at their central pixel, with its EDT radius.
+fn node(edt: ArrayView2<f32>, kind: MedialNodeKind, members: Vec<[usize; 2]>) -> MedialNode {
+    let pixel = central(&members).unwrap_or([0, 0]);
+    MedialNode {
+        kind,
+        pixel,
+        center: pixel_center(pixel),
+        radius: edt[[pixel[0], pixel[1]]] as f64,
+        pixels: members,
+    }
+}
+
+/// The isolated pixels, the ends and the clusters of adjacent junction pixels, in raster
+/// order, and the node id of every pixel (`usize::MAX` for the others).
+fn find_nodes(g: &Grid, edt: ArrayView2<f32>) -> (Vec<usize>, Vec<MedialNode>) {
+    let cols = g.cols;
+    let n = g.on.len();
     let mut node_of = vec![usize::MAX; n];
     let mut nodes: Vec<MedialNode> = Vec::new();
-    let make = |kind, members: Vec<[usize; 2]>| {
-        let pixel = central(&members).unwrap_or([0, 0]);
-        MedialNode {
-            kind,
-            pixel,
-            center: pixel_center(pixel),
-            radius: edt[[pixel[0], pixel[1]]] as f64,
-            pixels: members,
-        }
-    };
     for i in 0..n {
         if !g.on[i] || node_of[i] != usize::MAX {
             continue;
@@ -436,10 +469,14 @@ fn graph(g: &Grid, edt: ArrayView2<f32>) -> MedialAxis {
         let count = ring.iter().filter(|&&x| x).count();
         if count == 0 {
             node_of[i] = nodes.len();
-            nodes.push(make(MedialNodeKind::Isolated, vec![[i / cols, i % cols]]));
+            nodes.push(node(
+                edt,
+                MedialNodeKind::Isolated,
+                vec![[i / cols, i % cols]],
+            ));
         } else if is_end(g, i) {
             node_of[i] = nodes.len();
-            nodes.push(make(MedialNodeKind::End, vec![[i / cols, i % cols]]));
+            nodes.push(node(edt, MedialNodeKind::End, vec![[i / cols, i % cols]]));
         } else if is_junction(g, i) {
             // Flood the cluster of adjacent junction pixels.
             let id = nodes.len();
@@ -457,78 +494,25 @@ fn graph(g: &Grid, edt: ArrayView2<f32>) -> MedialAxis {
             }
             members.sort_unstable();
             let members = members.iter().map(|&j| [j / cols, j % cols]).collect();
-            nodes.push(make(MedialNodeKind::Branch, members));
+            nodes.push(node(edt, MedialNodeKind::Branch, members));
         }
     }
-    let mut visited = vec![false; n];
+    (node_of, nodes)
+}
+
+/// The edges leaving every node: a walk from each of its pixels' neighbours outside it; two
+/// nodes that touch are joined once.
+fn node_edges(
+    g: &Grid,
+    nodes: &[MedialNode],
+    node_of: &[usize],
+    visited: &mut [bool],
+) -> Vec<MedialEdge> {
+    let cols = g.cols;
     let mut edges: Vec<MedialEdge> = Vec::new();
     let mut direct: Vec<(usize, usize)> = Vec::new();
-    let walk = |start_node: usize,
-                from: usize,
-                first: usize,
-                visited: &mut Vec<bool>,
-                nodes_len_hint: &Vec<usize>|
-     -> Option<MedialEdge> {
-        let node_of = nodes_len_hint;
-        let mut len = step_len(from, first, cols);
-        if node_of[first] != usize::MAX {
-            return Some(MedialEdge {
-                nodes: [start_node, node_of[first]],
-                length: len,
-                pixels: Vec::new(),
-            });
-        }
-        if visited[first] {
-            return None;
-        }
-        let mut path = vec![first];
-        visited[first] = true;
-        let mut prev = from;
-        let mut cur = first;
-        loop {
-            // A node neighbour (other than the one we came from, unless the chain is long)
-            // ends the branch.
-            let end = g.neighbours(cur).find(|&k| {
-                node_of[k] != usize::MAX
-                    && !(k == prev || (node_of[k] == start_node && path.len() < 3))
-            });
-            if let Some(k) = end {
-                len += step_len(cur, k, cols);
-                return Some(MedialEdge {
-                    nodes: [start_node, node_of[k]],
-                    length: len,
-                    pixels: path.iter().map(|&j| [j / cols, j % cols]).collect(),
-                });
-            }
-            let next = g
-                .neighbours(cur)
-                .find(|&k| !visited[k] && node_of[k] == usize::MAX);
-            match next {
-                Some(k) => {
-                    len += step_len(cur, k, cols);
-                    visited[k] = true;
-                    path.push(k);
-                    prev = cur;
-                    cur = k;
-                }
-                None => {
-                    // Dead end without a node (cannot happen on a thinned axis); close on the
-                    // start node.
-                    return Some(MedialEdge {
-                        nodes: [start_node, start_node],
-                        length: len,
-                        pixels: path.iter().map(|&j| [j / cols, j % cols]).collect(),
-                    });
-                }
-            }
-        }
-    };
-    for id in 0..nodes.len() {
-        let members: Vec<usize> = nodes[id]
-            .pixels
-            .iter()
-            .map(|p| p[0] * cols + p[1])
-            .collect();
+    for (id, nd) in nodes.iter().enumerate() {
+        let members: Vec<usize> = nd.pixels.iter().map(|p| p[0] * cols + p[1]).collect();
         for &m in &members {
             for k in g.neighbours(m).collect::<Vec<_>>() {
                 if node_of[k] == id {
@@ -541,32 +525,74 @@ fn graph(g: &Grid, edt: ArrayView2<f32>) -> MedialAxis {
                     }
                     direct.push(key);
                 }
-                if let Some(e) = walk(id, m, k, &mut visited, &node_of) {
+                if let Some(e) = walk(g, node_of, (id, m, k), visited) {
                     edges.push(e);
                 }
             }
         }
     }
-    // Loops without nodes.
-    for i in 0..n {
-        if !g.on[i] || visited[i] || node_of[i] != usize::MAX {
-            continue;
+    edges
+}
+
+/// The edge from node `start_node` through its pixel `from` and the axis pixel `first`, along
+/// the chain of pixels that belong to no node, to the node that ends it (`None` when `first`
+/// was already walked).
+fn walk(
+    g: &Grid,
+    node_of: &[usize],
+    (start_node, from, first): (usize, usize, usize),
+    visited: &mut [bool],
+) -> Option<MedialEdge> {
+    let cols = g.cols;
+    let mut len = step_len(from, first, cols);
+    if node_of[first] != usize::MAX {
+        return Some(MedialEdge {
+            nodes: [start_node, node_of[first]],
+            length: len,
+            pixels: Vec::new(),
+        });
+    }
+    if visited[first] {
+        return None;
+    }
+    let mut path = vec![first];
+    visited[first] = true;
+    let mut prev = from;
+    let mut cur = first;
+    loop {
+        // A node neighbour (other than the one we came from, unless the chain is long) ends
+        // the branch.
+        let end = g.neighbours(cur).find(|&k| {
+            node_of[k] != usize::MAX && !(k == prev || (node_of[k] == start_node && path.len() < 3))
+        });
+        if let Some(k) = end {
+            len += step_len(cur, k, cols);
+            return Some(MedialEdge {
+                nodes: [start_node, node_of[k]],
+                length: len,
+                pixels: path.iter().map(|&j| [j / cols, j % cols]).collect(),
+            });
         }
-        let id = nodes.len();
-        node_of[i] = id;
-        nodes.push(make(MedialNodeKind::Loop, vec![[i / cols, i % cols]]));
-        let first = g
-            .neighbours(i)
+        let next = g
+            .neighbours(cur)
             .find(|&k| !visited[k] && node_of[k] == usize::MAX);
-        if let Some(k) = first {
-            if let Some(e) = walk(id, i, k, &mut visited, &node_of) {
-                edges.push(e);
+        match next {
+            Some(k) => {
+                len += step_len(cur, k, cols);
+                visited[k] = true;
+                path.push(k);
+                prev = cur;
+                cur = k;
+            }
+            None => {
+                // Dead end without a node (cannot happen on a thinned axis); close on the
+                // start node.
+                return Some(MedialEdge {
+                    nodes: [start_node, start_node],
+                    length: len,
+                    pixels: path.iter().map(|&j| [j / cols, j % cols]).collect(),
+                });
             }
         }
-    }
-    MedialAxis {
-        pixels,
-        nodes,
-        edges,
     }
 }
