@@ -504,22 +504,7 @@ impl ObserveOptions {
     /// in `[0, 0.5)`, and [`PointOptions::validate`] (the same errors as [`load`] of a point
     /// cloud or mesh).
     pub fn validate(&self) -> Result<(), ObserveError> {
-        let resolution = self.resolution;
-        if resolution == 0 || resolution > 1 << 15 {
-            return Err(ObserveError::InvalidOption {
-                option: "resolution".into(),
-                message: format!("expected 1..=32768 pixels, found {resolution}"),
-            });
-        }
-        let margin = self.margin;
-        if !(margin.is_finite() && (0.0..0.5).contains(&margin)) {
-            return Err(ObserveError::InvalidOption {
-                option: "margin".into(),
-                message: format!(
-                    "expected a fraction of the resolution in [0, 0.5), found {margin}"
-                ),
-            });
-        }
+        project::check_canvas(self.resolution, self.margin)?;
         self.points.validate()
     }
 }

@@ -80,6 +80,24 @@ pub struct Projection {
     pub resolution: usize,
 }
 
+/// A canvas of `resolution` px (in `1..=32768`) with a `margin` (a fraction in `[0, 0.5)`) on
+/// each side, or the error naming the bad option.
+pub(crate) fn check_canvas(resolution: usize, margin: f64) -> Result<(), ObserveError> {
+    if resolution == 0 || resolution > 1 << 15 {
+        return Err(ObserveError::InvalidOption {
+            option: "resolution".into(),
+            message: format!("expected 1..=32768 pixels, found {resolution}"),
+        });
+    }
+    if !(margin.is_finite() && (0.0..0.5).contains(&margin)) {
+        return Err(ObserveError::InvalidOption {
+            option: "margin".into(),
+            message: format!("expected a fraction of the resolution in [0, 0.5), found {margin}"),
+        });
+    }
+    Ok(())
+}
+
 impl Projection {
     /// Sets up the projection of `points` (the mesh vertices or the cloud) for a view.
     pub fn new(
@@ -90,20 +108,7 @@ impl Projection {
         fit: Fit,
         name: &Path,
     ) -> Result<Projection, ObserveError> {
-        if resolution == 0 || resolution > 1 << 15 {
-            return Err(ObserveError::InvalidOption {
-                option: "resolution".into(),
-                message: format!("expected 1..=32768 pixels, found {resolution}"),
-            });
-        }
-        if !(margin.is_finite() && (0.0..0.5).contains(&margin)) {
-            return Err(ObserveError::InvalidOption {
-                option: "margin".into(),
-                message: format!(
-                    "expected a fraction of the resolution in [0, 0.5), found {margin}"
-                ),
-            });
-        }
+        check_canvas(resolution, margin)?;
         if let Some((i, bad)) = points
             .iter()
             .enumerate()
