@@ -17,6 +17,7 @@ use crate::trace::{trace, Connectivity, Contour, TraceOptions};
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct GeometryOptions {
     /// Foreground connectivity used by tracing. Default: [`Connectivity::Eight`].
+    #[serde(with = "crate::trace::connectivity_name")]
     pub connectivity: Connectivity,
     /// Arc-length spacing of the resampled contour before fusion, px. Must be finite and
     /// `> 0`. Default: 1.0.

@@ -21,14 +21,33 @@ use nalgebra::Point2;
 use ndarray::ArrayView2;
 use serde::{Deserialize, Serialize};
 
-/// Foreground connectivity; the background uses the dual one.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum Connectivity {
-    /// Edge neighbours only (background then 8-connected).
-    Four,
-    /// Edge and corner neighbours (background then 4-connected). The default (DESIGN §3).
-    #[default]
-    Eight,
+/// Foreground connectivity; the background uses the dual one (stage T's type, re-exported).
+pub use neusoga_topo::Connectivity;
+
+/// The JSON spelling of the connectivity in stage G's options, `"Four"` or `"Eight"` (what
+/// `report.json`'s `parameters.geometry.connectivity` has always held; `Connectivity` itself,
+/// in `topology.json`, writes `"four"` / `"eight"`). Both spellings are read.
+pub(crate) mod connectivity_name {
+    use super::Connectivity;
+    use serde::{de, Deserialize, Deserializer, Serializer};
+
+    /// Writes `"Four"` or `"Eight"`.
+    pub(crate) fn serialize<S: Serializer>(c: &Connectivity, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(match c {
+            Connectivity::Four => "Four",
+            Connectivity::Eight => "Eight",
+        })
+    }
+
+    /// Reads `"Four"`, `"Eight"`, `"four"` or `"eight"`.
+    pub(crate) fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Connectivity, D::Error> {
+        let name = String::deserialize(d)?;
+        match name.as_str() {
+            "Four" | "four" => Ok(Connectivity::Four),
+            "Eight" | "eight" => Ok(Connectivity::Eight),
+            other => Err(de::Error::unknown_variant(other, &["Four", "Eight"])),
+        }
+    }
 }
 
 /// Options of [`trace`]: public fields, a [`Default`] (also [`TraceOptions::DEFAULT`]) and
@@ -36,6 +55,7 @@ pub enum Connectivity {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct TraceOptions {
     /// Foreground connectivity. Default: [`Connectivity::Eight`].
+    #[serde(with = "connectivity_name")]
     pub connectivity: Connectivity,
 }
 
@@ -349,4 +369,28 @@ fn follow(
         }
     }
     pts
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Connectivity, TraceOptions};
+
+    /// Stage G's options keep their JSON spelling of the shared `Connectivity` (`"Eight"`, as
+    /// `report.json` has it) and read both spellings back.
+    #[test]
+    fn the_connectivity_keeps_its_spelling_in_the_options() {
+        let json = serde_json::to_string(&TraceOptions::DEFAULT).unwrap();
+        assert_eq!(json, r#"{"connectivity":"Eight"}"#);
+        for (text, c) in [("Four", Connectivity::Four), ("eight", Connectivity::Eight)] {
+            let o: TraceOptions =
+                serde_json::from_str(&format!(r#"{{"connectivity":"{text}"}}"#)).unwrap();
+            assert_eq!(o.connectivity, c);
+        }
+        assert!(serde_json::from_str::<TraceOptions>(r#"{"connectivity":"six"}"#).is_err());
+        // the type itself, in topology.json
+        assert_eq!(
+            serde_json::to_string(&Connectivity::Four).unwrap(),
+            r#""four""#
+        );
+    }
 }
