@@ -303,38 +303,18 @@ impl Pipeline {
         timings.geometry += refit_ms;
         timings.symbol = ms(t) - refit_ms + first_ms;
 
-        let t = Instant::now();
-        let field = if options.field {
-            compose_raster(&model, &grid)?
-        } else {
-            ndarray::Array2::zeros((0, 0))
-        };
-        timings.field = ms(t);
-
+        let field = field_raster(options, &model, &grid, &mut timings)?;
         let kernel_choice = plan.choice(options, &kernel, tried, traced);
-
-        // the boundary curve and the metrics
-        let (boundary, metrics) = if options.metrics {
-            let t = Instant::now();
-            let boundary = boundary_curve(&model, rows, cols)?;
-            timings.level_set = ms(t);
-            let t = Instant::now();
-            let measured = Measured {
-                obs,
-                topology: &topology,
-                geometry: &geometry.parts,
-                part_rings: &geometry.rings,
-                model_mask: &model_mask,
-                boundary: &boundary,
-                radius: kernel.radius(),
-                reach: options.boundary_reach(),
-            };
-            let metrics = measured.metrics();
-            timings.metrics = ms(t);
-            (boundary, Some(metrics))
-        } else {
-            (Rings::new(), None)
+        let measured = Measured {
+            obs,
+            topology: &topology,
+            geometry: &geometry.parts,
+            part_rings: &geometry.rings,
+            model_mask: &model_mask,
+            radius: kernel.radius(),
+            reach: options.boundary_reach(),
         };
+        let (boundary, metrics) = measure(options.metrics, &model, &measured, &mut timings)?;
         timings.total = ms(t_run);
         let Perception {
             segmentation,
@@ -370,6 +350,45 @@ impl Pipeline {
             timings,
         })
     }
+}
+
+/// G at every pixel centre when [`PipelineOptions::field`] is on (else a 0 × 0 array), timed
+/// into `timings.field`.
+fn field_raster(
+    options: &PipelineOptions,
+    model: &neusoga_areaspline::Model,
+    grid: &Grid,
+    timings: &mut Timings,
+) -> Result<ndarray::Array2<f64>, PipelineError> {
+    let t = Instant::now();
+    let field = if options.field {
+        compose_raster(model, grid)?
+    } else {
+        ndarray::Array2::zeros((0, 0))
+    };
+    timings.field = ms(t);
+    Ok(field)
+}
+
+/// With `on`, the boundary curve `F = 0` and the metrics of `measured`, timed into
+/// `timings.level_set` and `timings.metrics`; otherwise no curve and no metrics.
+fn measure(
+    on: bool,
+    model: &neusoga_areaspline::Model,
+    measured: &Measured<'_>,
+    timings: &mut Timings,
+) -> Result<(Rings, Option<Metrics>), PipelineError> {
+    if !on {
+        return Ok((Rings::new(), None));
+    }
+    let (rows, cols) = measured.obs.mask.dim();
+    let t = Instant::now();
+    let boundary = boundary_curve(model, rows, cols)?;
+    timings.level_set = ms(t);
+    let t = Instant::now();
+    let metrics = measured.metrics(&boundary);
+    timings.metrics = ms(t);
+    Ok((boundary, Some(metrics)))
 }
 
 /// The mask's size, or [`PipelineError::EmptyObservation`] when it has no pixel or no object

@@ -388,6 +388,10 @@ fn check_magic(path: &Path, bytes: &[u8]) -> Result<(), ObserveError> {
 /// The faces read, as vertex-index lists with their location for errors.
 type Polygons = Vec<(String, Vec<f64>)>;
 
+/// What a body reader fills: the mesh, the faces, and the buffers of one element's values and
+/// of one list property.
+type Reading = (Mesh, Polygons, Vec<f64>, Vec<f64>);
+
 /// What reading a PLY body needs: its elements and where the vertices and faces are among
 /// them, and where the body starts (`end` bytes, `header_lines` lines in).
 struct Body<'a> {
@@ -412,10 +416,8 @@ impl Body<'_> {
             (self.path, self.elements, &self.lay, self.header_lines);
         let p = || path.to_path_buf();
         let (vei, vidx, last_needed) = self.needed();
-        let mut mesh = Mesh::default();
-        let mut polys: Polygons = Vec::new();
-        let mut vals: Vec<f64> = Vec::new();
-        let mut list: Vec<f64> = Vec::new();
+        // the mesh and faces read, and the buffers of one element's values and one list
+        let (mut mesh, mut polys, mut vals, mut list) = Reading::default();
         let text = String::from_utf8_lossy(body);
         let mut lines = text
             .lines()
@@ -487,10 +489,8 @@ impl Body<'_> {
         let (path, elements, lay, end) = (self.path, self.elements, &self.lay, self.end);
         let p = || path.to_path_buf();
         let (vei, vidx, last_needed) = self.needed();
-        let mut mesh = Mesh::default();
-        let mut polys: Polygons = Vec::new();
-        let mut vals: Vec<f64> = Vec::new();
-        let mut list: Vec<f64> = Vec::new();
+        // the mesh and faces read, and the buffers of one element's values and one list
+        let (mut mesh, mut polys, mut vals, mut list) = Reading::default();
         let mut off = 0usize;
         let take = |off: &mut usize, n: usize, what: &str| -> Result<usize, ObserveError> {
             if body.len() - *off < n {

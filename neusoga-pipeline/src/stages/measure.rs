@@ -171,7 +171,7 @@ pub struct Metrics {
 }
 
 /// What the metrics compare: the observation, its topology and stage G's output, and the
-/// model's `{G ≥ 1/2}` and boundary curve.
+/// model's `{G ≥ 1/2}`.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Measured<'a> {
     /// The observation.
@@ -184,8 +184,6 @@ pub(crate) struct Measured<'a> {
     pub(crate) part_rings: &'a [Rings],
     /// `{G ≥ 1/2}` at the pixel centres.
     pub(crate) model_mask: &'a Array2<bool>,
-    /// The boundary curve F = 0.
-    pub(crate) boundary: &'a Rings,
     /// The kernel radius, px.
     pub(crate) radius: f64,
     /// The boundary check's reach, when it was on.
@@ -193,12 +191,12 @@ pub(crate) struct Measured<'a> {
 }
 
 impl Measured<'_> {
-    /// The metrics.
-    pub(crate) fn metrics(&self) -> Metrics {
+    /// The metrics, with the model's boundary curve F = 0.
+    pub(crate) fn metrics(&self, boundary: &Rings) -> Metrics {
         let mask = &self.obs.mask;
         let conn: Connectivity = self.topology.connectivity;
         let betti_model = betti_numbers(self.model_mask.view(), conn);
-        let dist = metrics::curve_distance(mask.view(), self.boundary);
+        let dist = metrics::curve_distance(mask.view(), boundary);
         let control_points: usize = self.part_rings.iter().flatten().map(Vec::len).sum();
         let rings: usize = self.part_rings.iter().map(Vec::len).sum();
         let boundary_pixels = metrics::boundary_pixel_count(mask.view());
