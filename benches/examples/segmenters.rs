@@ -134,20 +134,36 @@ fn pipelines(sam_cache: Option<PathBuf>) -> Vec<(&'static str, Pipeline)> {
                 .with_segmenter(Box::new(neusoga_percept::PartSegmenter::default())),
         ),
     ];
-    #[cfg(feature = "sam")]
+    out.extend(sam_pipeline(options, sam_cache));
+    out
+}
+
+/// SAM's pipeline, when the runtime and weights are there.
+#[cfg(feature = "sam")]
+fn sam_pipeline(
+    options: PipelineOptions,
+    sam_cache: Option<PathBuf>,
+) -> Option<(&'static str, Pipeline)> {
     match neusoga_percept::SamSegmenter::from_env(neusoga_percept::SamOptions {
         cache: sam_cache,
         ..neusoga_percept::SamOptions::default()
     }) {
-        Ok(sam) => out.push(("sam", Pipeline::new(options).with_segmenter(Box::new(sam)))),
-        Err(e) => println!("sam skipped: {e}"),
+        Ok(sam) => Some(("sam", Pipeline::new(options).with_segmenter(Box::new(sam)))),
+        Err(e) => {
+            println!("sam skipped: {e}");
+            None
+        }
     }
-    #[cfg(not(feature = "sam"))]
-    {
-        let _ = (options, sam_cache);
-        println!("sam skipped: build with --features sam");
-    }
-    out
+}
+
+/// SAM's pipeline: not built in.
+#[cfg(not(feature = "sam"))]
+fn sam_pipeline(
+    _options: PipelineOptions,
+    _sam_cache: Option<PathBuf>,
+) -> Option<(&'static str, Pipeline)> {
+    println!("sam skipped: build with --features sam");
+    None
 }
 
 fn main() {

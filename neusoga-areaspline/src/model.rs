@@ -5,13 +5,18 @@ use crate::levelset::level_set;
 use crate::{AreaSpline, Field, Frame, Grid, Kernel, Rings, SplineError};
 use nalgebra::{Matrix2, Point2, Vector2};
 use ndarray::Array2;
-use serde_json::{json, Map, Value};
+use serde_json::Value;
+
+mod file;
+use file::{FormatTag, FrameFile, ImageFile, KernelFile, ModelFile, PartFile};
 
 /// The format tag this crate writes and reads.
 pub const MODEL_FORMAT: &str = "neusoga/1";
 
-/// How the parts' fields combine into the model's field.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// How the parts' fields combine into the model's field (JSON: `"sum"`, `"smooth_union"`,
+/// `"r_union"`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Composition {
     /// Exact sum `Σ G_i` of a partition (disjoint parts), via [`AreaSpline::sum`].
     #[default]
@@ -115,41 +120,43 @@ fn field_err(field: impl Into<String>, reason: impl Into<String>) -> SplineError
     }
 }
 
-fn get<'a>(obj: &'a Map<String, Value>, path: &str, key: &str) -> Result<&'a Value, SplineError> {
-    match obj.get(key) {
-        Some(v) if !v.is_null() => Ok(v),
-        _ => Err(field_err(join(path, key), "missing")),
+/// `T` read from `v` by its serde derive; a shape error names the field's path (a missing
+/// field's own name included: `kernel.degree`, not `kernel`).
+fn shaped<T: serde::de::DeserializeOwned>(v: &Value) -> Result<T, SplineError> {
+    serde_path_to_error::deserialize(v).map_err(|e| {
+        let path = e.path().to_string();
+        let reason = e.inner().to_string();
+        let field = match reason
+            .strip_prefix("missing field `")
+            .and_then(|r| r.strip_suffix('`'))
+        {
+            Some(name) if path == "." => name.to_string(),
+            Some(name) => format!("{path}.{name}"),
+            None if path == "." => "(root)".to_string(),
+            None => path,
+        };
+        field_err(field, reason)
+    })
+}
+
+/// The kernel of `kernel`, its `radius` checked against `(degree + 1)·h/2` (relative
+/// tolerance 1e-9).
+fn checked_kernel(k: &KernelFile) -> Result<Kernel, SplineError> {
+    let kernel = Kernel::new(k.degree, k.h).map_err(|e| match e {
+        SplineError::Degree { .. } => field_err("kernel.degree", e.to_string()),
+        _ => field_err("kernel.h", e.to_string()),
+    })?;
+    let radius = k.radius;
+    if (kernel.radius() - radius).abs() > 1e-9 * kernel.radius() {
+        return Err(field_err(
+            "kernel.radius",
+            format!(
+                "{radius} does not match (degree + 1)·h/2 = {}",
+                kernel.radius()
+            ),
+        ));
     }
-}
-
-fn join(path: &str, key: &str) -> String {
-    if path.is_empty() {
-        key.to_string()
-    } else {
-        format!("{path}.{key}")
-    }
-}
-
-fn as_f64(v: &Value, path: &str) -> Result<f64, SplineError> {
-    v.as_f64()
-        .filter(|x| x.is_finite())
-        .ok_or_else(|| field_err(path, format!("expected a finite number, found {v}")))
-}
-
-fn as_usize(v: &Value, path: &str) -> Result<usize, SplineError> {
-    v.as_u64()
-        .and_then(|x| usize::try_from(x).ok())
-        .ok_or_else(|| field_err(path, format!("expected a non-negative integer, found {v}")))
-}
-
-fn as_obj<'a>(v: &'a Value, path: &str) -> Result<&'a Map<String, Value>, SplineError> {
-    v.as_object()
-        .ok_or_else(|| field_err(path, format!("expected an object, found {v}")))
-}
-
-fn as_arr<'a>(v: &'a Value, path: &str) -> Result<&'a Vec<Value>, SplineError> {
-    v.as_array()
-        .ok_or_else(|| field_err(path, format!("expected an array, found {v}")))
+    Ok(kernel)
 }
 
 impl Model {
@@ -168,45 +175,12 @@ impl Model {
 
     /// The model as a JSON value (DESIGN §5).
     pub fn to_value(&self) -> Value {
-        let mut root = Map::new();
-        root.insert("format".into(), json!(MODEL_FORMAT));
-        root.insert(
-            "kernel".into(),
-            json!({"degree": self.kernel.degree(), "h": self.kernel.h(), "radius": self.kernel.radius()}),
-        );
-        root.insert("level".into(), json!(self.level));
-        root.insert("composition".into(), json!(self.composition.as_str()));
-        if let Some(d) = self.union_delta {
-            root.insert("union_delta".into(), json!(d));
-        }
-        if let Some(im) = self.image {
-            root.insert(
-                "image".into(),
-                json!({"width": im.width, "height": im.height}),
-            );
-        }
-        if let Some(f) = self.frame {
-            root.insert("frame".into(), json!({"pixel_to_world": f.pixel_to_world}));
-        }
-        let parts: Vec<Value> = self
-            .parts
-            .iter()
-            .map(|p| {
-                let rings: Vec<Value> = p
-                    .rings
-                    .iter()
-                    .map(|r| Value::Array(r.iter().map(|q| json!([q.x, q.y])).collect()))
-                    .collect();
-                json!({"id": p.id, "rings": rings})
-            })
-            .collect();
-        root.insert("parts".into(), Value::Array(parts));
-        Value::Object(root)
+        serde_json::to_value(self.to_file()).unwrap_or(Value::Null)
     }
 
     /// The model as pretty-printed JSON.
     pub fn to_json(&self) -> String {
-        serde_json::to_string_pretty(&self.to_value()).unwrap_or_default()
+        serde_json::to_string_pretty(&self.to_file()).unwrap_or_default()
     }
 
     /// Parses `model.json`. Errors name the offending field (`kernel.degree`,
@@ -221,124 +195,90 @@ impl Model {
 
     /// Parses a JSON value (see [`Model::from_json`]).
     pub fn from_value(v: &Value) -> Result<Model, SplineError> {
-        let root = as_obj(v, "(root)")?;
-        let format = get(root, "", "format")?;
-        let format = format
-            .as_str()
-            .ok_or_else(|| field_err("format", format!("expected a string, found {format}")))?;
-        if format != MODEL_FORMAT {
+        let tag: FormatTag = shaped(v)?;
+        if tag.format != MODEL_FORMAT {
             return Err(SplineError::Format {
-                found: format.to_string(),
+                found: tag.format,
                 expected: MODEL_FORMAT,
             });
         }
-        let k = as_obj(get(root, "", "kernel")?, "kernel")?;
-        let degree = as_usize(get(k, "kernel", "degree")?, "kernel.degree")?;
-        let h = as_f64(get(k, "kernel", "h")?, "kernel.h")?;
-        let radius = as_f64(get(k, "kernel", "radius")?, "kernel.radius")?;
-        let kernel = Kernel::new(degree, h).map_err(|e| match e {
-            SplineError::Degree { .. } => field_err("kernel.degree", e.to_string()),
-            _ => field_err("kernel.h", e.to_string()),
-        })?;
-        if (kernel.radius() - radius).abs() > 1e-9 * kernel.radius() {
-            return Err(field_err(
-                "kernel.radius",
-                format!(
-                    "{radius} does not match (degree + 1)·h/2 = {}",
-                    kernel.radius()
-                ),
-            ));
+        let model = Model::from_file(shaped(v)?)?;
+        model.splines()?;
+        Ok(model)
+    }
+
+    fn to_file(&self) -> ModelFile {
+        let k = &self.kernel;
+        ModelFile {
+            composition: self.composition,
+            format: MODEL_FORMAT.to_string(),
+            frame: self.frame.map(|f| FrameFile {
+                pixel_to_world: f.pixel_to_world,
+            }),
+            image: self.image.map(|im| ImageFile {
+                height: im.height,
+                width: im.width,
+            }),
+            kernel: KernelFile {
+                degree: k.degree(),
+                h: k.h(),
+                radius: k.radius(),
+            },
+            level: self.level,
+            parts: self
+                .parts
+                .iter()
+                .map(|p| PartFile {
+                    id: p.id,
+                    rings: p
+                        .rings
+                        .iter()
+                        .map(|r| r.iter().map(|q| [q.x, q.y]).collect())
+                        .collect(),
+                })
+                .collect(),
+            union_delta: self.union_delta,
         }
-        let level = as_f64(get(root, "", "level")?, "level")?;
-        let comp = get(root, "", "composition")?;
-        let composition = comp.as_str().and_then(Composition::parse).ok_or_else(|| {
-            field_err(
-                "composition",
-                format!("expected \"sum\", \"smooth_union\" or \"r_union\", found {comp}"),
-            )
-        })?;
-        let union_delta = match root.get("union_delta") {
-            None | Some(Value::Null) => None,
+    }
+
+    /// The checks the file's shape cannot say: the kernel's parameters and radius, the blend
+    /// width (JSON numbers are finite already).
+    fn from_file(f: ModelFile) -> Result<Model, SplineError> {
+        let kernel = checked_kernel(&f.kernel)?;
+        let union_delta = match f.union_delta {
+            None => None,
             Some(d) => {
-                let d = as_f64(d, "union_delta")?;
                 Smoothing::new(d, Smoothing::DEFAULT_ORDER)
                     .map_err(|e| field_err("union_delta", e.to_string()))?;
                 Some(d)
             }
         };
-        let image = match root.get("image") {
-            None | Some(Value::Null) => None,
-            Some(im) => {
-                let im = as_obj(im, "image")?;
-                Some(ImageSize {
-                    width: as_usize(get(im, "image", "width")?, "image.width")?,
-                    height: as_usize(get(im, "image", "height")?, "image.height")?,
-                })
-            }
-        };
-        let frame = match root.get("frame") {
-            None | Some(Value::Null) => None,
-            Some(f) => {
-                let f = as_obj(f, "frame")?;
-                let a = as_arr(get(f, "frame", "pixel_to_world")?, "frame.pixel_to_world")?;
-                if a.len() != 6 {
-                    return Err(field_err(
-                        "frame.pixel_to_world",
-                        format!("expected 6 numbers, found {}", a.len()),
-                    ));
-                }
-                let mut m = [0.0; 6];
-                for (i, x) in a.iter().enumerate() {
-                    m[i] = as_f64(x, &format!("frame.pixel_to_world[{i}]"))?;
-                }
-                Some(Frame { pixel_to_world: m })
-            }
-        };
-        let parts_v = as_arr(get(root, "", "parts")?, "parts")?;
-        let mut parts = Vec::with_capacity(parts_v.len());
-        for (i, pv) in parts_v.iter().enumerate() {
-            let path = format!("parts[{i}]");
-            let po = as_obj(pv, &path)?;
-            let idv = get(po, &path, "id")?;
-            let id = idv.as_u64().ok_or_else(|| {
-                field_err(
-                    format!("{path}.id"),
-                    format!("expected a non-negative integer, found {idv}"),
-                )
-            })?;
-            let rpath = format!("{path}.rings");
-            let rings_v = as_arr(get(po, &path, "rings")?, &rpath)?;
-            let mut rings = Vec::with_capacity(rings_v.len());
-            for (j, rv) in rings_v.iter().enumerate() {
-                let rp = format!("{rpath}[{j}]");
-                let pts = as_arr(rv, &rp)?;
-                let mut ring = Vec::with_capacity(pts.len());
-                for (q, pt) in pts.iter().enumerate() {
-                    let pp = format!("{rp}[{q}]");
-                    let xy = as_arr(pt, &pp)?;
-                    if xy.len() != 2 {
-                        return Err(field_err(pp, format!("expected [x, y], found {pt}")));
-                    }
-                    ring.push(Point2::new(
-                        as_f64(&xy[0], &format!("{pp}[0]"))?,
-                        as_f64(&xy[1], &format!("{pp}[1]"))?,
-                    ));
-                }
-                rings.push(ring);
-            }
-            parts.push(ModelPart { id, rings });
-        }
-        let model = Model {
+        let parts = f
+            .parts
+            .into_iter()
+            .map(|p| ModelPart {
+                id: p.id,
+                rings: p
+                    .rings
+                    .into_iter()
+                    .map(|r| r.into_iter().map(|[x, y]| Point2::new(x, y)).collect())
+                    .collect(),
+            })
+            .collect();
+        Ok(Model {
             kernel,
-            level,
-            composition,
+            level: f.level,
+            composition: f.composition,
             union_delta,
-            image,
-            frame,
+            image: f.image.map(|im| ImageSize {
+                width: im.width,
+                height: im.height,
+            }),
+            frame: f.frame.map(|fr| Frame {
+                pixel_to_world: fr.pixel_to_world,
+            }),
             parts,
-        };
-        model.splines()?;
-        Ok(model)
+        })
     }
 
     /// One area spline per part (ring errors as [`SplineError::Part`]).

@@ -362,6 +362,60 @@ fn coco_json_that_is_not_coco() {
     assert_eq!(obs[0].mask.iter().filter(|&&b| b).count(), 8);
 }
 
+/// Every element of a COCO file names its field on a value of the wrong shape, from a file
+/// and from bytes alike; a rejected annotation's segmentation is never read.
+#[test]
+fn coco_shape_errors_name_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let opts = coco_opts(CocoSelection::Annotation(1));
+    let image = r#"{"id": 1, "width": 4, "height": 4}"#;
+    let ann = r#"{"id": 1, "image_id": 1, "category_id": 1, "segmentation": [[0, 0, 4, 0, 4, 4]]}"#;
+    let cases = [
+        (format!(r#"[{image}, {{"id": 2, "width": -4, "height": 4}}]"#), format!("[{ann}]"), "[]".to_string(), "images[1].width", "-4"),
+        (format!("[{image}]"), r#"[{"image_id": 1, "category_id": 1}]"#.into(), "[]".into(), "annotations[0].id", "missing field"),
+        (format!("[{image}]"), format!("[{ann}]"), r#"[{"id": 1}]"#.into(), "categories[0].name", "missing field"),
+        (format!("[{image}]"), r#"[{"id": 1, "image_id": 1, "category_id": 1, "segmentation": {"counts": [1, "a"], "size": [4, 4]}}]"#.into(), "[]".into(), "annotations[0].segmentation.counts[1]", "non-negative"),
+        (format!("[{image}]"), r#"[{"id": 1, "image_id": 1, "category_id": 1, "segmentation": {"counts": [16], "size": [4]}}]"#.into(), "[]".into(), "annotations[0].segmentation.size", "length 2"),
+        (format!("[{image}]"), r#"[{"id": 1, "image_id": 1, "category_id": 1, "segmentation": [[0, 0, "x", 0, 4, 4]]}]"#.into(), "[]".into(), "annotations[0].segmentation[0][2]", "\"x\""),
+        (format!("[{image}]"), format!(r#"[{ann}, {{"id": 2.5, "image_id": 1, "category_id": 1}}]"#), "[]".into(), "annotations[1].id", "2.5"),
+    ];
+    for (i, (images, anns, cats, field, found)) in cases.iter().enumerate() {
+        let text =
+            format!(r#"{{"images": {images}, "annotations": {anns}, "categories": {cats}}}"#);
+        let p = write(&dir, &format!("shape{i}.json"), text.as_bytes());
+        let streamed =
+            observe::CocoFile::from_reader(&p, text.as_bytes(), &mut |_| true).unwrap_err();
+        for e in [
+            load_err(&p, &opts),
+            observe::parse_coco(text.as_bytes()).unwrap_err(),
+            streamed,
+        ] {
+            match &e {
+                ObserveError::Field {
+                    field: f, message, ..
+                } => {
+                    assert_eq!(f, field, "{text}: {e}");
+                    assert!(message.contains(found), "{text}: {e}");
+                }
+                other => panic!("{text}: expected a field error, got {other}"),
+            }
+        }
+    }
+    // Ids written as integral floats and iscrowd as a boolean are read; the segmentation of an
+    // annotation the selection rejects is not looked at.
+    let text = format!(
+        r#"{{"images": [{image}], "annotations": [{{"id": 2.0, "image_id": 1, "category_id": 1, "iscrowd": true, "segmentation": 5}}, {ann}], "categories": []}}"#
+    );
+    let p = write(&dir, "lenient.json", text.as_bytes());
+    let obs = observe::load(&p, &opts).unwrap();
+    assert_eq!(obs.len(), 1);
+    let coco = observe::CocoFile::open_filtered(&p, |(id, _, _)| id == 2).unwrap_err();
+    assert!(
+        coco.to_string().contains("annotations[0].segmentation"),
+        "{coco}"
+    );
+}
+
 fn tiny_coco(counts: &str) -> String {
     format!(
         r#"{{"images": [{{"id": 7, "width": 3, "height": 2, "file_name": "x.jpg"}}],

@@ -8,6 +8,7 @@ use crate::error::{check_nonneg, check_positive, GeomError};
 use crate::refine::{settle, Curve, CurveSource};
 use crate::smooth::{fuse, resample_closed, Fusion, FusionOptions};
 use crate::trace::{trace, Connectivity, Contour, TraceOptions};
+use crate::{Ring, Rings};
 
 /// All parameters of the geometry stage, with the paper's defaults.
 ///
@@ -256,7 +257,7 @@ pub struct DroppedRing {
 pub struct MaskGeometry {
     /// Control polygons, oriented (outer positive area, holes negative), simple, pairwise
     /// non-crossing and non-touching (with `prevent_crossings`), parents before children.
-    pub rings: Vec<Vec<Point2<f64>>>,
+    pub rings: Rings,
     /// One report per ring, same order.
     pub reports: Vec<RingReport>,
     /// Traced rings that were dropped.
@@ -265,7 +266,7 @@ pub struct MaskGeometry {
     pub contours: Vec<Contour>,
     /// Per output ring: the curve that was simplified (the hybrid curve unless a fallback was
     /// needed, see [`RingReport::source`]).
-    pub fused: Vec<Vec<Point2<f64>>>,
+    pub fused: Vec<Ring>,
     /// Per output ring: the full fusion (coarse, fine, ε, M, W, hybrid).
     pub fusions: Vec<Fusion>,
 }

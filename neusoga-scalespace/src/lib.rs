@@ -67,6 +67,14 @@ pub use smooth::{
 };
 pub use trace::{trace, Connectivity, Contour, TraceOptions};
 
+/// A closed polygon: its vertices in order, the last one joined to the first (the same type as
+/// `neusoga_areaspline::Ring`, which the control polygons become).
+pub type Ring = Vec<nalgebra::Point2<f64>>;
+
+/// The rings of one region: outer rings with a positive shoelace area, holes with a negative
+/// one.
+pub type Rings = Vec<Ring>;
+
 use nalgebra::Point2;
 
 /// Shoelace area `½ Σ (x_i y_{i+1} − x_{i+1} y_i)` of a closed ring, px² (positive for outer

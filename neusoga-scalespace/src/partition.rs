@@ -11,6 +11,7 @@ use crate::error::GeomError;
 use crate::refine::{settle, Curve, CurveSource};
 use crate::smooth::{fuse, fuse_open_fixed, resample_closed, resample_open};
 use crate::trace::{DX, DY};
+use crate::{Ring, Rings};
 
 mod outline;
 use outline::{outline_from, Moved};
@@ -306,16 +307,16 @@ pub struct PartitionRing {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PartitionGeometry {
     /// `parts[k-1]`: the rings of label `k`, oriented (empty if the label has no pixels).
-    pub parts: Vec<Vec<Vec<Point2<f64>>>>,
+    pub parts: Vec<Rings>,
     /// The rings of the union of all parts (labels ≠ 0).
-    pub union: Vec<Vec<Point2<f64>>>,
+    pub union: Rings,
     /// Per part, per ring: composition and report (same order as `parts`).
     pub part_rings: Vec<Vec<PartitionRing>>,
     /// Per union ring: composition and report.
     pub union_rings: Vec<PartitionRing>,
     /// Simplified arcs, index-aligned with `network.arcs` (empty for dropped arcs). Open arcs
     /// include both end points.
-    pub arcs: Vec<Vec<Point2<f64>>>,
+    pub arcs: Vec<Ring>,
     /// Per arc report, index-aligned with `network.arcs`.
     pub arc_reports: Vec<ArcReport>,
     /// The traced network.

@@ -10,6 +10,7 @@
 mod json;
 mod rle;
 mod select;
+mod shape;
 
 use std::io::{BufReader, Read};
 use std::path::Path;
@@ -125,7 +126,20 @@ impl CocoFile {
                 expected: "a COCO instances JSON object".into(),
             });
         }
-        CocoFile::from_reader(path, BufReader::with_capacity(1 << 20, f), &mut filter)
+        let mut first = Some(f);
+        let open = || {
+            let f = match first.take() {
+                Some(f) => f,
+                None => std::fs::File::open(path).map_err(|e| io_error(path, e))?,
+            };
+            Ok(BufReader::with_capacity(1 << 20, f))
+        };
+        json::read_again(path, open, &mut filter)
+    }
+
+    /// Parses COCO JSON from bytes; `path` names the source in error messages.
+    pub(crate) fn from_bytes(path: &Path, bytes: &[u8]) -> Result<CocoFile, ObserveError> {
+        json::read_again(path, || Ok(bytes), &mut |_| true)
     }
 
     /// Parses COCO JSON from a reader; `path` names the source in error messages.

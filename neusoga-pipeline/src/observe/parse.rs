@@ -86,7 +86,7 @@ pub fn parse_coco(bytes: &[u8]) -> Result<CocoFile, ObserveError> {
             expected: "a COCO instances JSON object".into(),
         });
     }
-    CocoFile::from_reader(memory(), bytes, &mut |_| true)
+    CocoFile::from_bytes(memory(), bytes)
 }
 
 /// A mask from the bytes of a mask image, under `opts`' threshold, alpha, inversion and size
