@@ -8,7 +8,7 @@
 use std::path::Path;
 
 use nalgebra::Point2;
-use neusoga_areaspline::{Kernel, Model, ModelPart};
+use neusoga_areaspline::{Composition, Kernel, Model, ModelPart};
 use serde::{Deserialize, Serialize};
 
 use crate::artifacts::{self, ArtifactError};
@@ -77,7 +77,7 @@ pub struct Report {
     /// Parameters of stage G.
     pub parameters: Parameters,
     /// Composition of the parts.
-    pub composition: String,
+    pub composition: Composition,
     /// Betti numbers of the observation.
     pub betti_observation: BettiPair,
     /// Betti numbers of `{G ≥ 1/2}`.
@@ -129,7 +129,7 @@ impl Report {
             segmenter: a.segmenter.clone(),
             mode: a.parameters.preset,
             parameters: a.parameters.clone(),
-            composition: a.model.composition.as_str().into(),
+            composition: a.model.composition,
             betti_observation: bp(m.betti_observation),
             betti_model: bp(m.betti_model),
             betti_preserved: m.betti_observation == m.betti_model,
