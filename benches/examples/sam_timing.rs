@@ -38,6 +38,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         v[v.len() / 2]
     };
     let (mut enc, mut dec, mut seg) = (Vec::new(), Vec::new(), Vec::new());
+    let mut calls = 0;
     let mut emb = sam.embed(&image)?; // warm-up
     for _ in 0..runs {
         let t = Instant::now();
@@ -51,10 +52,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     for _ in 0..runs {
         sam.clear_cache();
-        let e0 = sam.encoder_runs();
+        let (e0, d0) = (sam.encoder_runs(), sam.decoder_runs());
         let t = Instant::now();
         let out = sam.segment(&scene)?;
         seg.push(t.elapsed().as_secs_f64());
+        calls = sam.decoder_runs() - d0;
         assert_eq!(sam.encoder_runs(), e0 + 1, "exactly one encoder run");
         assert_eq!(out.parts.len(), 10);
     }
@@ -65,7 +67,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         d,
         runs.max(1) * 3
     );
-    println!("segment, 10 cores, 1 encoder median {:.3} s over {runs}", s);
+    println!(
+        "segment, 10 cores, 1 encoder median {:.3} s over {runs} ({calls} decoder runs)",
+        s
+    );
     println!(
         "goal: < encoder + 10 × decoder = {:.3} s -> {}",
         e + 10.0 * d,

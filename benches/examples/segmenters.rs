@@ -17,8 +17,9 @@
 //! Run: `cargo run --release -p neusoga-benches --features sam --example segmenters [-- DATA_DIR
 //! [--instances] [--sam-cache DIR]]` (`--instances` also prints one line per instance and
 //! segmenter; `--sam-cache` reuses SAM's image embeddings from that folder, so a second run
-//! times a warm cache). Skips with a message when the data folder is absent. Results go to
-//! `docs/performance.md`.
+//! times a warm cache; `--oracle` adds SAM's answers to each instance's own box and innermost
+//! point, the ceiling of any prompt strategy with this decoder). Skips with a message when the
+//! data folder is absent. Results go to `docs/performance.md`.
 
 use neusoga_benches::median;
 use std::path::{Path, PathBuf};
@@ -156,6 +157,69 @@ fn sam_pipeline(
     }
 }
 
+/// SAM prompted with what only the annotation knows: each instance's box, and the box with the
+/// instance's innermost pixel. Prints recall at IoU 0.5 and the mean IoU of those answers
+/// against the instances: no prompt drawn from the union mask can do better on average.
+#[cfg(feature = "sam")]
+fn sam_oracle(cases: &[Case], sam_cache: Option<PathBuf>) {
+    use neusoga_percept::sam::DecoderPrompt;
+    let mut sam = match neusoga_percept::SamSegmenter::from_env(neusoga_percept::SamOptions {
+        cache: sam_cache,
+        ..neusoga_percept::SamOptions::default()
+    }) {
+        Ok(sam) => sam,
+        Err(e) => return println!("sam oracle skipped: {e}"),
+    };
+    let (mut boxed, mut pointed) = (Vec::new(), Vec::new());
+    for case in cases {
+        let Some(image) = &case.obs.image else {
+            continue;
+        };
+        let Ok(embedding) = sam.embed(image) else {
+            continue;
+        };
+        for (_, inst) in &case.instances {
+            let d = neusoga_pipeline::edt::distance_transform(inst.view());
+            let mut inner = ((0, 0), f32::MIN);
+            let mut b = [usize::MAX, usize::MAX, 0, 0];
+            for ((r, c), &v) in inst.indexed_iter() {
+                if v {
+                    b = [b[0].min(c), b[1].min(r), b[2].max(c + 1), b[3].max(r + 1)];
+                    if d[[r, c]] > inner.1 {
+                        inner = ((r, c), d[[r, c]]);
+                    }
+                }
+            }
+            let bbox = Some(b.map(|x| x as f64));
+            let point = [[inner.0 .1 as f64 + 0.5, inner.0 .0 as f64 + 0.5]];
+            for (points, out) in [(&[][..], &mut boxed), (&point[..], &mut pointed)] {
+                let prompt = DecoderPrompt {
+                    positive: points,
+                    negative: &[],
+                    bbox,
+                };
+                if let Ok(p) = sam.decode_prompt(&embedding, &prompt) {
+                    out.push(metrics::iou(p.mask.view(), inst.view()));
+                }
+            }
+        }
+    }
+    for (name, v) in [("box", &boxed), ("box + innermost point", &pointed)] {
+        let hit = v.iter().filter(|&&x| x >= 0.5).count();
+        let mean = v.iter().sum::<f64>() / v.len().max(1) as f64;
+        println!(
+            "sam oracle ({name}): {hit} / {} at IoU ≥ 0.5, mean IoU {mean:.3}",
+            v.len()
+        );
+    }
+}
+
+/// The SAM oracle: not built in.
+#[cfg(not(feature = "sam"))]
+fn sam_oracle(_cases: &[Case], _sam_cache: Option<PathBuf>) {
+    println!("sam oracle skipped: build with --features sam");
+}
+
 /// SAM's pipeline: not built in.
 #[cfg(not(feature = "sam"))]
 fn sam_pipeline(
@@ -170,6 +234,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let data = PathBuf::from(args.first().cloned().unwrap_or("../shared/data".into()));
     let per_instance = args.iter().any(|a| a == "--instances");
+    let oracle = args.iter().any(|a| a == "--oracle");
     let sam_cache = args
         .iter()
         .position(|a| a == "--sam-cache")
@@ -186,6 +251,9 @@ fn main() {
         cases.len()
     );
     let mut results: Vec<(&str, Vec<Option<Outcome>>)> = Vec::new();
+    if oracle {
+        sam_oracle(&cases, sam_cache.clone());
+    }
     for (name, mut pipeline) in pipelines(sam_cache) {
         let outcomes = cases
             .iter()
