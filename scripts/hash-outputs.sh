@@ -50,4 +50,4 @@ find "$out" -name '*.json' -o -name '*.jsonl' | while read -r j; do
         "$j" >"$j.tmp" && mv "$j.tmp" "$j" ;;
   esac
 done
-cd "$out" && find . -type f | sort | xargs sha256sum
+cd "$out" && find . -type f ! -name '.neusoga-output' ! -name '*.neusoga.lock' | sort | xargs sha256sum

@@ -42,6 +42,21 @@ pub enum ArtifactError {
         #[source]
         source: serde_json::Error,
     },
+    /// An output folder that a run may not replace (it exists and is a file, or a folder that
+    /// holds files no run wrote).
+    #[error("cannot write into {path}: {reason}")]
+    NotOutputFolder {
+        /// The destination.
+        path: PathBuf,
+        /// Why it is refused.
+        reason: String,
+    },
+    /// Another run is writing the same output folder.
+    #[error("another neusoga run is writing {path}; wait for it or choose another folder")]
+    Busy {
+        /// The destination.
+        path: PathBuf,
+    },
     /// A PNG image could not be encoded.
     #[error("cannot encode PNG {path}: {message}")]
     Image {
@@ -73,15 +88,21 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ArtifactError> {
         Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let mut tmp = tempfile::Builder::new()
-        .prefix(".neusoga-")
-        .suffix(".tmp")
-        .tempfile_in(&dir)
-        .map_err(|e| io_err(&dir, e))?;
-    tmp.write_all(bytes).map_err(|e| io_err(path, e))?;
-    tmp.as_file().sync_all().map_err(|e| io_err(path, e))?;
-    tmp.persist(path).map_err(|e| io_err(path, e.error))?;
-    Ok(())
+    let mut builder = tempfile::Builder::new();
+    builder.prefix(".neusoga-").suffix(".tmp");
+    // the umask's usual mode (0644 by default), not the temporary file's 0600
+    #[cfg(unix)]
+    builder.permissions(std::os::unix::fs::PermissionsExt::from_mode(0o666));
+    let mut tmp = builder.tempfile_in(&dir).map_err(|e| io_err(&dir, e))?;
+    crate::outdir::stage(tmp.path());
+    let staged = tmp.path().to_path_buf();
+    let written = (|| {
+        tmp.write_all(bytes).map_err(|e| io_err(path, e))?;
+        tmp.as_file().sync_all().map_err(|e| io_err(path, e))?;
+        tmp.persist(path).map_err(|e| io_err(path, e.error))
+    })();
+    crate::outdir::unstage(&staged);
+    written.map(|_| ())
 }
 
 /// Serialise `value` as pretty JSON (trailing newline) and write it atomically.

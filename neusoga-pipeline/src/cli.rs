@@ -28,7 +28,8 @@ pub enum Command {
     /// Evaluate a saved model.json on a grid of any size and write field.npy or field.png.
     Eval(EvalArgs),
     /// Run many inputs (and views) in parallel; writes one folder per observation,
-    /// reports.jsonl and a summary table.
+    /// reports.jsonl and a summary table. Every job runs; exit status 0 when all succeed, 2
+    /// when every failure is bad input, 1 otherwise.
     Batch(BatchArgs),
     /// Run the pipeline on built-in observations (a chair-like mesh, a lamp-like solid of
     /// revolution, a bicycle-like mask); no input files needed.
@@ -150,7 +151,8 @@ pub struct RunArgs {
     /// Input file: mask image, .txt/.xyz/.ply point cloud, .off/.obj/.ply mesh, COCO .json.
     #[arg(value_name = "INPUT")]
     pub input: PathBuf,
-    /// Output folder (created if needed).
+    /// Output folder: created, or replaced whole by this run's files once they are all written
+    /// (an existing folder must be empty or an earlier run's).
     #[arg(long, short, value_name = "DIR")]
     pub out: PathBuf,
     /// Observation options.
@@ -184,10 +186,11 @@ pub struct BatchArgs {
     /// Input files.
     #[arg(value_name = "INPUTS", required = true)]
     pub inputs: Vec<PathBuf>,
-    /// Output folder: one subfolder per observation, reports.jsonl, summary.txt.
+    /// Output folder: one subfolder per observation, reports.jsonl, summary.txt; published whole
+    /// when every job has run (an existing folder must be empty or an earlier run's).
     #[arg(long, short, value_name = "DIR")]
     pub out: PathBuf,
-    /// Parallel jobs (default: the number of cores).
+    /// Parallel jobs, 1 to 256 (default: the number of cores; never more than the jobs).
     #[arg(long, short, value_name = "N")]
     pub jobs: Option<usize>,
     /// Write only report.json per observation (no figures, no rasters).
@@ -204,7 +207,7 @@ pub struct BatchArgs {
 /// `neusoga demo`.
 #[derive(Debug, Clone, Args)]
 pub struct DemoArgs {
-    /// Output folder (one subfolder per demo observation).
+    /// Output folder, one subfolder per demo observation (replaced whole, as for `run`).
     #[arg(long, short, value_name = "DIR")]
     pub out: PathBuf,
     /// Canvas side in pixels.

@@ -14,6 +14,7 @@ use crate::cli::{
 };
 use crate::demo;
 use crate::observe::{self, CocoSelection, Format, Instances, Observation, ObserveOptions, View};
+use crate::outdir::OutputDir;
 use crate::output::{OutputOptions, Report, RunFiles};
 use crate::pipeline::{Overlap, Pipeline, PipelineError, PipelineOptions, Preset};
 use neusoga_areaspline::Model;
@@ -41,7 +42,10 @@ impl CliError {
 
 impl From<ArtifactError> for CliError {
     fn from(e: ArtifactError) -> Self {
-        CliError::Runtime(e.to_string())
+        match e {
+            ArtifactError::NotOutputFolder { .. } => CliError::BadInput(e.to_string()),
+            _ => CliError::Runtime(e.to_string()),
+        }
     }
 }
 
@@ -230,17 +234,8 @@ fn process(
 }
 
 fn folder_names(observations: &[Observation]) -> Vec<String> {
-    let mut names: Vec<String> = observations.iter().map(|o| sanitize(&o.view)).collect();
-    // Disambiguate repeated names (COCO categories give several observations of one "view").
-    let mut seen = std::collections::HashMap::new();
-    for n in names.iter_mut() {
-        let k = seen.entry(n.clone()).or_insert(0usize);
-        if *k > 0 {
-            *n = format!("{n}-{k}");
-        }
-        *k += 1;
-    }
-    names
+    // Repeated names (COCO categories give several observations of one "view") are numbered.
+    numbered(observations.iter().map(|o| sanitize(&o.view)).collect())
 }
 
 fn summary_line(r: &Report) -> String {
@@ -280,16 +275,20 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
         world: a.pipeline.world,
         reports_only: false,
     };
-    // Everything is computed before anything is written.
+    // Everything is computed before anything is written, and published as one folder.
+    let staged = OutputDir::begin(&a.out)?;
     let done = process(&mut pipeline, &observations, out)?;
     let names = folder_names(&observations);
     for ((_, files), name) in done.iter().zip(&names) {
         let dir = if done.len() == 1 {
-            a.out.clone()
+            staged.path().to_path_buf()
         } else {
-            a.out.join(name)
+            staged.path().join(name)
         };
         files.write(&dir)?;
+    }
+    staged.publish()?;
+    for (_, files) in &done {
         if let Some(r) = &files.report {
             println!("{}", summary_line(r));
         }
@@ -390,53 +389,159 @@ pub fn eval(a: &EvalArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// A batch job's index and its reports (or its error line).
-type JobResult = (usize, Result<Vec<Report>, String>);
+/// The most threads `batch --jobs` starts (more than the machine's cores only queue up).
+pub const MAX_JOBS: usize = 256;
+
+/// A failed batch job: its line in the summary, and whether it failed on bad input.
+#[derive(Debug, Clone)]
+struct JobFailure {
+    line: String,
+    bad_input: bool,
+}
+
+/// A batch job's index and its reports (or its failure).
+type JobResult = (usize, Result<Vec<Report>, JobFailure>);
 
 /// One unit of batch work.
 struct Job {
     input: PathBuf,
     view: Option<View>,
+    /// The folder-name stem of the input, unique within the batch.
+    stem: String,
 }
 
-/// `neusoga batch`.
-pub fn batch(a: &BatchArgs) -> Result<(), CliError> {
-    let oopts = observe_options(&a.observe)?;
-    // Validate the pipeline options once (and the segmenter availability).
-    build_pipeline(&a.pipeline)?;
-    let jobs_n = a.jobs.unwrap_or_else(|| {
-        std::thread::available_parallelism()
-            .map(|n| n.get())
-            .unwrap_or(1)
-    });
-    if jobs_n == 0 {
-        return Err(CliError::BadInput(
-            "invalid --jobs 0: expected at least 1".into(),
-        ));
+/// Folder-name stems for `inputs`, unique within the batch: the file stem, with as many parent
+/// folders as tell inputs of the same stem apart (`a_chair`, `b_chair`), then a counter for
+/// inputs given twice.
+fn unique_stems(inputs: &[PathBuf]) -> Vec<String> {
+    let parts: Vec<Vec<String>> = inputs
+        .iter()
+        .map(|p| {
+            let stem = p.file_stem().map(|s| s.to_string_lossy().into_owned());
+            let parents = p
+                .parent()
+                .into_iter()
+                .flat_map(|d| d.components().rev())
+                .filter_map(|c| match c {
+                    std::path::Component::Normal(n) => Some(n.to_string_lossy().into_owned()),
+                    _ => None,
+                });
+            stem.into_iter()
+                .chain(parents)
+                .map(|s| sanitize(&s))
+                .collect()
+        })
+        .collect();
+    let name = |i: usize, depth: usize| {
+        let mut v: Vec<&str> = parts[i].iter().take(depth).map(String::as_str).collect();
+        v.reverse();
+        v.join("_")
+    };
+    let mut depth = vec![1usize; inputs.len()];
+    loop {
+        let names: Vec<String> = (0..inputs.len()).map(|i| name(i, depth[i])).collect();
+        let mut grew = false;
+        for i in 0..inputs.len() {
+            // another input (not the same one given twice) of this name
+            let shared = (0..inputs.len()).any(|j| names[j] == names[i] && parts[j] != parts[i]);
+            if shared && depth[i] < parts[i].len() {
+                depth[i] += 1;
+                grew = true;
+            }
+        }
+        if !grew {
+            return numbered(names);
+        }
     }
-    artifacts::create_dir_all(&a.out)?;
-    // One job per (3-D input, view); other inputs are one job each.
+}
+
+/// `names` with `-1`, `-2`, … appended to repeats.
+fn numbered(mut names: Vec<String>) -> Vec<String> {
+    let mut seen = std::collections::HashMap::new();
+    for n in names.iter_mut() {
+        let k = seen.entry(n.clone()).or_insert(0usize);
+        if *k > 0 {
+            *n = format!("{n}-{k}");
+        }
+        *k += 1;
+    }
+    names
+}
+
+/// One job per (3-D input, view); other inputs are one job each.
+fn batch_jobs(inputs: &[PathBuf], oopts: &ObserveOptions) -> Vec<Job> {
+    let stems = unique_stems(inputs);
     let mut jobs = Vec::new();
-    for input in &a.inputs {
+    for (input, stem) in inputs.iter().zip(stems) {
         let fmt = oopts.format.or_else(|| Format::from_path(input).ok());
         let is_3d = matches!(
             fmt,
             Some(Format::ModelNetTxt | Format::Xyz | Format::Ply | Format::Off | Format::Obj)
         );
-        if is_3d {
-            for v in &oopts.views {
-                jobs.push(Job {
-                    input: input.clone(),
-                    view: Some(*v),
-                });
-            }
+        let views: Vec<Option<View>> = if is_3d {
+            oopts.views.iter().map(|v| Some(*v)).collect()
         } else {
+            vec![None]
+        };
+        for view in views {
             jobs.push(Job {
                 input: input.clone(),
-                view: None,
+                view,
+                stem: stem.clone(),
             });
         }
     }
+    jobs
+}
+
+/// The worker threads for `jobs` work items: `--jobs` (default: the cores), at most the items
+/// and [`MAX_JOBS`].
+fn job_threads(jobs: Option<usize>, items: usize) -> Result<usize, CliError> {
+    let n = jobs.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    if n == 0 || n > MAX_JOBS {
+        return Err(CliError::BadInput(format!(
+            "invalid --jobs {n}: expected 1 to {MAX_JOBS}"
+        )));
+    }
+    Ok(n.min(items.max(1)))
+}
+
+/// Runs one batch job, writing its folders under `out`.
+fn batch_job(
+    a: &BatchArgs,
+    oopts: &ObserveOptions,
+    job: &Job,
+    out: &Path,
+    out_opts: OutputOptions,
+) -> Result<Vec<Report>, CliError> {
+    let mut o = oopts.clone();
+    if let Some(v) = job.view {
+        o.views = vec![v];
+    }
+    let observations = load(&job.input, &o)?;
+    let mut pipeline = build_pipeline(&a.pipeline)?;
+    let done = process(&mut pipeline, &observations, out_opts)?;
+    let names = folder_names(&observations);
+    let mut reps = Vec::new();
+    for ((_, files), name) in done.iter().zip(&names) {
+        files.write(&out.join(format!("{}-{name}", job.stem)))?;
+        reps.extend(files.report.clone());
+    }
+    Ok(reps)
+}
+
+/// Runs every job on `threads` workers, with a progress bar; results in job order.
+fn run_jobs(
+    a: &BatchArgs,
+    oopts: &ObserveOptions,
+    jobs: &[Job],
+    threads: usize,
+    out: &Path,
+) -> Result<Vec<JobResult>, CliError> {
     let bar = indicatif::ProgressBar::new(jobs.len() as u64);
     bar.set_style(
         indicatif::ProgressStyle::with_template(
@@ -445,61 +550,47 @@ pub fn batch(a: &BatchArgs) -> Result<(), CliError> {
         .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
     );
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs_n)
+        .num_threads(threads)
         .build()
-        .map_err(|e| CliError::Runtime(format!("cannot start {jobs_n} threads: {e}")))?;
-    let reports: Mutex<Vec<JobResult>> = Mutex::new(Vec::new());
+        .map_err(|e| CliError::Runtime(format!("cannot start {threads} threads: {e}")))?;
+    let results: Mutex<Vec<JobResult>> = Mutex::new(Vec::new());
     let out_opts = OutputOptions {
         world: a.pipeline.world,
         reports_only: a.reports_only,
     };
     pool.install(|| {
         jobs.par_iter().enumerate().for_each(|(i, job)| {
-            let res = (|| -> Result<Vec<Report>, CliError> {
-                let mut o = oopts.clone();
-                if let Some(v) = job.view {
-                    o.views = vec![v];
-                }
-                let observations = load(&job.input, &o)?;
-                let mut pipeline = build_pipeline(&a.pipeline)?;
-                let done = process(&mut pipeline, &observations, out_opts)?;
-                let stem = sanitize(
-                    &job.input
-                        .file_stem()
-                        .map(|s| s.to_string_lossy().into_owned())
-                        .unwrap_or_default(),
-                );
-                let names = folder_names(&observations);
-                let mut reps = Vec::new();
-                for ((_, files), name) in done.iter().zip(&names) {
-                    files.write(&a.out.join(format!("{stem}-{name}")))?;
-                    reps.extend(files.report.clone());
-                }
-                Ok(reps)
-            })();
             let label = format!(
                 "{}{}",
                 job.input.display(),
                 job.view.map(|v| format!(" [{v}]")).unwrap_or_default()
             );
-            let entry = res.map_err(|e| format!("{label}: {e}"));
+            let entry = batch_job(a, oopts, job, out, out_opts).map_err(|e| JobFailure {
+                line: format!("{label}: {e}"),
+                bad_input: e.exit_code() == 2,
+            });
             if let Err(e) = &entry {
-                bar.suspend(|| eprintln!("error: {e}"));
+                bar.suspend(|| eprintln!("error: {}", e.line));
             }
-            if let Ok(mut g) = reports.lock() {
+            if let Ok(mut g) = results.lock() {
                 g.push((i, entry));
             }
             bar.inc(1);
         });
     });
     bar.finish_and_clear();
-    let mut results = reports.into_inner().unwrap_or_default();
+    let mut results = results.into_inner().unwrap_or_default();
     results.sort_by_key(|(i, _)| *i);
+    Ok(results)
+}
+
+/// `reports.jsonl` and `summary.txt` of the results, and the failures.
+fn summarise(results: &[JobResult]) -> Result<(Vec<u8>, String, Vec<JobFailure>), CliError> {
     let mut jsonl = Vec::new();
     let mut summary = String::new();
     let mut failures = Vec::new();
     let mut ok = Vec::new();
-    for (_, r) in &results {
+    for (_, r) in results {
         match r {
             Ok(reps) => {
                 for rep in reps {
@@ -509,7 +600,7 @@ pub fn batch(a: &BatchArgs) -> Result<(), CliError> {
                     jsonl.push(b'\n');
                     summary.push_str(&summary_line(rep));
                     summary.push('\n');
-                    ok.push(rep.clone());
+                    ok.push(rep);
                 }
             }
             Err(e) => failures.push(e.clone()),
@@ -534,20 +625,38 @@ pub fn batch(a: &BatchArgs) -> Result<(), CliError> {
         ));
     }
     for f in &failures {
-        summary.push_str(&format!("FAILED {f}\n"));
+        summary.push_str(&format!("FAILED {}\n", f.line));
     }
     summary.push_str(&format!("{} failure(s)\n", failures.len()));
-    artifacts::write_atomic(&a.out.join("reports.jsonl"), &jsonl)?;
-    artifacts::write_atomic(&a.out.join("summary.txt"), summary.as_bytes())?;
+    Ok((jsonl, summary, failures))
+}
+
+/// `neusoga batch`: every job runs (a failing one does not stop the others), the folder is
+/// published whole; the status is 0 when every job succeeded, 2 when every failure was bad
+/// input, 1 otherwise.
+pub fn batch(a: &BatchArgs) -> Result<(), CliError> {
+    let oopts = observe_options(&a.observe)?;
+    // Validate the pipeline options once (and the segmenter availability).
+    build_pipeline(&a.pipeline)?;
+    let jobs = batch_jobs(&a.inputs, &oopts);
+    let threads = job_threads(a.jobs, jobs.len())?;
+    let staged = OutputDir::begin(&a.out)?;
+    let results = run_jobs(a, &oopts, &jobs, threads, staged.path())?;
+    let (jsonl, summary, failures) = summarise(&results)?;
+    artifacts::write_atomic(&staged.path().join("reports.jsonl"), &jsonl)?;
+    artifacts::write_atomic(&staged.path().join("summary.txt"), summary.as_bytes())?;
+    staged.publish()?;
     let mut stdout = std::io::stdout().lock();
     let _ = stdout.write_all(summary.as_bytes());
-    if !failures.is_empty() && ok.is_empty() {
-        return Err(CliError::Runtime(format!(
-            "all {} job(s) failed",
-            failures.len()
-        )));
+    if failures.is_empty() {
+        return Ok(());
     }
-    Ok(())
+    let message = format!("{} of {} job(s) failed", failures.len(), jobs.len());
+    if failures.iter().all(|f| f.bad_input) {
+        Err(CliError::BadInput(message))
+    } else {
+        Err(CliError::Runtime(message))
+    }
 }
 
 /// `neusoga demo`.
@@ -565,9 +674,13 @@ pub fn demo_cmd(a: &DemoArgs) -> Result<(), CliError> {
         world: a.pipeline.world,
         reports_only: false,
     };
+    let staged = OutputDir::begin(&a.out)?;
     let done = process(&mut pipeline, &observations, out)?;
     for (o, files) in &done {
-        files.write(&a.out.join(sanitize(&o.source)))?;
+        files.write(&staged.path().join(sanitize(&o.source)))?;
+    }
+    staged.publish()?;
+    for (_, files) in &done {
         if let Some(r) = &files.report {
             println!("{}", summary_line(r));
         }

@@ -42,6 +42,7 @@ pub mod commands;
 pub mod demo;
 pub mod metrics;
 pub mod observe;
+pub mod outdir;
 pub mod output;
 pub mod pipeline;
 pub mod render;

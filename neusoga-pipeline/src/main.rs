@@ -7,6 +7,12 @@ use neusoga_pipeline::cli::Cli;
 use neusoga_pipeline::commands;
 
 fn main() -> ExitCode {
+    // An interrupted run removes its staging folders (a killed one: the next run into the same
+    // folder does); 130 is the shell's status for SIGINT.
+    let _ = ctrlc::set_handler(|| {
+        neusoga_pipeline::outdir::remove_staged();
+        std::process::exit(130);
+    });
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {

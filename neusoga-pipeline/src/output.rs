@@ -226,7 +226,7 @@ impl SegmentationEntry {
 pub struct OutputOptions {
     /// Also write `model_world.json`, the model in world units. Default: `false`.
     pub world: bool,
-    /// Write only `report.json` (and `model.json`). Default: `false`.
+    /// Write only `report.json` (no model, figures or rasters). Default: `false`.
     pub reports_only: bool,
 }
 
@@ -274,12 +274,14 @@ impl RunFiles {
         opts: OutputOptions,
     ) -> Result<RunFiles, ArtifactError> {
         let mut files = Vec::new();
-        let mut json = a.model.to_json();
-        if !json.ends_with('\n') {
-            json.push('\n');
+        if !opts.reports_only {
+            let mut json = a.model.to_json();
+            if !json.ends_with('\n') {
+                json.push('\n');
+            }
+            files.push(("model.json".to_string(), json.into_bytes()));
         }
-        files.push(("model.json".to_string(), json.into_bytes()));
-        if opts.world {
+        if opts.world && !opts.reports_only {
             let w = world_model(&a.model, &obs.frame)
                 .map_err(|e| ArtifactError::Npy(format!("world model: {e}")))?;
             let mut json = w.to_json();

@@ -263,6 +263,7 @@ fn run_writes_every_file_and_eval_reproduces_the_field() {
     assert_eq!(
         names,
         [
+            ".neusoga-output",
             "edt.npy",
             "field.npy",
             "model.json",
@@ -406,7 +407,13 @@ fn demo_and_batch() {
         "--jobs",
         "2",
     ]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // every job ran; the only failures are bad input: exit 2, the folder published
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("2 of 5 job(s) failed"),
+        "{}",
+        stderr(&o)
+    );
     let jsonl = std::fs::read_to_string(bout.join("reports.jsonl")).unwrap();
     assert_eq!(jsonl.lines().count(), 3, "{jsonl}");
     for l in jsonl.lines() {
