@@ -125,13 +125,18 @@ pub struct PipelineArgs {
     #[arg(long, value_enum, default_value_t = PresetKind::Default)]
     pub preset: PresetKind,
     /// Maximum boundary error E in px (default preset).
-    #[arg(long, value_name = "E", default_value_t = 1.0)]
+    #[arg(
+        long,
+        value_name = "E",
+        default_value_t = 1.0,
+        allow_hyphen_values = true
+    )]
     pub max_error: f64,
     /// B-spline degree of the kernel (0 = box; C^d smooth field).
     #[arg(long, value_name = "D", default_value_t = 3)]
     pub degree: usize,
     /// Kernel support radius R in px (default: chosen from the feature size and the error bound).
-    #[arg(long, value_name = "R")]
+    #[arg(long, value_name = "R", allow_hyphen_values = true)]
     pub radius: Option<f64>,
     /// Do not reduce R when the model's Betti numbers differ from the observation's (nor, in the
     /// error-bounded mode, when the model's boundary strays more than 2E + √2 px from the mask's).
@@ -173,7 +178,12 @@ pub struct EvalArgs {
     #[arg(long, value_name = "WxH")]
     pub size: Option<String>,
     /// Scale from the model's pixel coordinates to the output grid.
-    #[arg(long, value_name = "S", default_value_t = 1.0)]
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 1.0,
+        allow_hyphen_values = true
+    )]
     pub scale: f64,
     /// Output file: .npy (f64 G at pixel centres) or .png (G as grey levels).
     #[arg(long, short, value_name = "FILE")]

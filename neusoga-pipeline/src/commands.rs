@@ -16,7 +16,7 @@ use crate::demo;
 use crate::observe::{self, CocoSelection, Format, Instances, Observation, ObserveOptions, View};
 use crate::outdir::OutputDir;
 use crate::output::{OutputOptions, Report, RunFiles};
-use crate::pipeline::{Overlap, Pipeline, PipelineError, PipelineOptions, Preset};
+use crate::pipeline::{short_number, Overlap, Pipeline, PipelineError, PipelineOptions, Preset};
 use neusoga_areaspline::Model;
 
 /// A command failure, classified for the exit code.
@@ -310,12 +310,31 @@ pub fn parse_size(s: &str) -> Result<(usize, usize), CliError> {
         .ok_or_else(bad)?;
     let w: usize = w.parse().map_err(|_| bad())?;
     let h: usize = h.parse().map_err(|_| bad())?;
-    if w == 0 || h == 0 || w > 16384 || h > 16384 {
+    if w == 0 || h == 0 || w > MAX_EVAL_SIDE || h > MAX_EVAL_SIDE {
         return Err(CliError::BadInput(format!(
-            "invalid --size {s:?}: each side must be 1 to 16384"
+            "invalid --size {s:?}: each side must be 1 to {MAX_EVAL_SIDE}"
         )));
     }
     Ok((w, h))
+}
+
+/// The largest side, px, of the grid `eval` samples, however it is given (`--size`, or the
+/// model's image size times `--scale`): a 16384² grid of f64 is 2 GiB.
+pub const MAX_EVAL_SIDE: usize = 16384;
+
+/// The model's image size times `scale`, each side checked against [`MAX_EVAL_SIDE`].
+fn scaled_size(width: usize, height: usize, scale: f64) -> Result<(usize, usize), CliError> {
+    let side = |n: usize| ((n as f64 * scale).round()).max(1.0);
+    let (w, h) = (side(width), side(height));
+    if w > MAX_EVAL_SIDE as f64 || h > MAX_EVAL_SIDE as f64 {
+        return Err(CliError::BadInput(format!(
+            "the model's {width}x{height} image at --scale {} is {}x{} px; each side must be 1 to {MAX_EVAL_SIDE} (lower --scale or give --size)",
+            short_number(scale),
+            short_number(w),
+            short_number(h)
+        )));
+    }
+    Ok((w as usize, h as usize))
 }
 
 /// `neusoga eval`.
@@ -333,16 +352,13 @@ pub fn eval(a: &EvalArgs) -> Result<(), CliError> {
     if !(a.scale.is_finite() && a.scale > 0.0) {
         return Err(CliError::BadInput(format!(
             "invalid --scale {}: expected a finite value > 0",
-            a.scale
+            short_number(a.scale)
         )));
     }
     let (w, h) = match &a.size {
         Some(s) => parse_size(s)?,
         None => match model.image {
-            Some(im) => (
-                ((im.width as f64 * a.scale).round() as usize).max(1),
-                ((im.height as f64 * a.scale).round() as usize).max(1),
-            ),
+            Some(im) => scaled_size(im.width, im.height, a.scale)?,
             None => {
                 return Err(CliError::BadInput(
                     "the model has no image size; give --size WxH".into(),

@@ -181,9 +181,12 @@ struct Far<'a> {
 
 impl<'a> Far<'a> {
     fn new(x: &'a [bool], y: &'a [bool], rows: usize, cols: usize, reach: f64) -> Self {
-        let k = reach.max(0.0).floor() as isize;
-        let mut offsets: Vec<(isize, isize)> = (-k..=k)
-            .flat_map(|dr| (-k..=k).map(move |dc| (dr, dc)))
+        // offsets beyond the image's extent never land in it: the table is bounded by the
+        // image, whatever the reach
+        let k = reach.max(0.0).floor().min(rows.max(cols) as f64) as isize;
+        let (kr, kc) = (k.min(rows as isize), k.min(cols as isize));
+        let mut offsets: Vec<(isize, isize)> = (-kr..=kr)
+            .flat_map(|dr| (-kc..=kc).map(move |dc| (dr, dc)))
             .filter(|&(dr, dc)| ((dr * dr + dc * dc) as f64) <= reach * reach)
             .collect();
         offsets.sort_by_key(|&(dr, dc)| dr * dr + dc * dc);

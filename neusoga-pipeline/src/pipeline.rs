@@ -118,6 +118,7 @@ use neusoga_topo::{DefaultExtractor, TopologyExtractor};
 
 pub use abstraction::{Abstraction, Timings};
 pub use error::PipelineError;
+pub(crate) use options::short_number;
 pub use options::{
     corner_cut, Overlap, Parameters, PipelineOptions, Preset, CORNER_FACTOR, DP_FACTOR,
     KEEP_TRACED_AREA, KEEP_TRACED_WIDTH, MIN_AREA_RATIO, MIN_RING_AREA, MIN_RING_LENGTH,
@@ -218,6 +219,7 @@ impl Pipeline {
     fn run_on_worker(&mut self, obs: &Observation) -> Result<Abstraction, PipelineError> {
         self.options.validate()?;
         let (rows, cols) = non_empty(obs)?;
+        self.options.validate_for(rows, cols)?;
         let t_run = Instant::now();
         let mut timings = Timings::default();
         let mut params = self.parameters(rows, cols);

@@ -177,6 +177,38 @@ fn bad_inputs_exit_2_with_one_line_and_write_nothing() {
             "max_error",
         ),
         (
+            vec![
+                "run".into(),
+                mask_s.clone(),
+                "--max-error".into(),
+                "-1".into(),
+            ],
+            "max_error = -1:",
+        ),
+        (
+            vec![
+                "run".into(),
+                mask_s.clone(),
+                "--max-error".into(),
+                "-1e-300".into(),
+            ],
+            "max_error = -1e-300:",
+        ),
+        (
+            // a bound wider than the observation is refused before anything grows with it
+            vec![
+                "run".into(),
+                mask_s.clone(),
+                "--max-error".into(),
+                "1e9".into(),
+            ],
+            "at most the observation's larger side, 40 px",
+        ),
+        (
+            vec!["run".into(), d.to_str().unwrap().into()],
+            "is a directory",
+        ),
+        (
             vec!["run".into(), mask_s.clone(), "--radius".into(), "0".into()],
             "radius",
         ),
@@ -219,6 +251,25 @@ fn bad_inputs_exit_2_with_one_line_and_write_nothing() {
         "f.npy",
     ]);
     assert!(line.contains("m.json"), "{line}");
+    // every way to a grid size meets the same cap
+    let model = d.join("model.json");
+    let o = neusoga(&["run", &mask_s, "--out", d.join("ok").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    std::fs::copy(d.join("ok").join("model.json"), &model).unwrap();
+    let model_s = model.to_str().unwrap();
+    let npy = d.join("f.npy");
+    let npy_s = npy.to_str().unwrap();
+    for (args, needle) in [
+        (vec!["--scale", "1000"], "each side must be 1 to 16384"),
+        (vec!["--scale", "-2"], "--scale -2"),
+        (vec!["--size", "20000x10"], "each side must be 1 to 16384"),
+    ] {
+        let mut all = vec!["eval", model_s, "--out", npy_s];
+        all.extend(args);
+        let line = bad_input(&all);
+        assert!(line.contains(needle), "{all:?}: {line}");
+        assert!(!npy.exists());
+    }
     let line = bad_input(&["eval", "/nonexistent/model.json", "--out", "f.npy"]);
     assert!(line.contains("model.json"), "{line}");
     // a binary file (an image given as the model)

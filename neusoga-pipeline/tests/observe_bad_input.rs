@@ -523,6 +523,42 @@ fn missing_file() {
     assert!(e.to_string().contains("cloud.txt"));
 }
 
+/// A folder, and a FIFO that no one writes to (its read would wait forever), are refused
+/// before they are opened.
+#[test]
+fn what_is_not_a_regular_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let folder = dir.path().join("views.png");
+    std::fs::create_dir(&folder).unwrap();
+    let e = load_err(&folder, &Default::default());
+    assert!(
+        matches!(
+            e,
+            ObserveError::NotAFile {
+                kind: "a directory",
+                ..
+            }
+        ),
+        "{e}"
+    );
+    #[cfg(unix)]
+    {
+        let fifo = dir.path().join("pipe.txt");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if made.is_ok_and(|s| s.success()) {
+            let e = load_err(&fifo, &Default::default());
+            assert!(
+                matches!(e, ObserveError::NotAFile { kind: "a FIFO", .. }),
+                "{e}"
+            );
+            let e = observe::load_points(&fifo).unwrap_err();
+            assert!(matches!(e, ObserveError::NotAFile { .. }), "{e}");
+        } else {
+            println!("skipped the FIFO case: mkfifo is not available");
+        }
+    }
+}
+
 #[test]
 fn text_cloud_syntax_errors() {
     let dir = tempfile::tempdir().unwrap();

@@ -20,6 +20,14 @@ pub enum ObserveError {
         #[source]
         source: std::io::Error,
     },
+    /// The path is a folder, a FIFO, a socket or a device, not a regular file.
+    #[error("{}: is {kind}; expected a regular file", path.display())]
+    NotAFile {
+        /// The path.
+        path: PathBuf,
+        /// What it is ("a directory", "a FIFO", …).
+        kind: &'static str,
+    },
     /// The file is empty (or holds only whitespace and comments).
     #[error("{}: the file is empty, expected {expected}", path.display())]
     Empty {

@@ -511,6 +511,44 @@ impl ObserveOptions {
 
 /// Reads a whole text file (UTF-8; invalid bytes become U+FFFD and then fail to parse as
 /// numbers).
+/// Refuses what is not a regular file before it is opened: a folder, and a FIFO (whose read
+/// would wait for a writer forever), socket or device.
+pub(crate) fn check_regular_file(path: &Path) -> Result<(), ObserveError> {
+    let meta = std::fs::metadata(path).map_err(|e| error::io_error(path, e))?;
+    if meta.is_file() {
+        return Ok(());
+    }
+    let kind = if meta.is_dir() {
+        "a directory"
+    } else {
+        file_kind(&meta)
+    };
+    Err(ObserveError::NotAFile {
+        path: path.to_path_buf(),
+        kind,
+    })
+}
+
+#[cfg(unix)]
+fn file_kind(meta: &std::fs::Metadata) -> &'static str {
+    use std::os::unix::fs::FileTypeExt;
+    let t = meta.file_type();
+    if t.is_fifo() {
+        "a FIFO"
+    } else if t.is_socket() {
+        "a socket"
+    } else if t.is_block_device() || t.is_char_device() {
+        "a device"
+    } else {
+        "not a regular file"
+    }
+}
+
+#[cfg(not(unix))]
+fn file_kind(_meta: &std::fs::Metadata) -> &'static str {
+    "not a regular file"
+}
+
 fn read_text(path: &Path) -> Result<String, ObserveError> {
     let bytes = std::fs::read(path).map_err(|e| error::io_error(path, e))?;
     text_of(path, bytes)
@@ -533,6 +571,7 @@ fn text_of(path: &Path, bytes: Vec<u8>) -> Result<String, ObserveError> {
 
 /// Loads a point cloud (`.txt`, `.xyz`, `.ply`; a PLY mesh gives its vertices).
 pub fn load_points(path: &Path) -> Result<Vec<Point3<f64>>, ObserveError> {
+    check_regular_file(path)?;
     match Format::from_path(path)? {
         Format::ModelNetTxt => {
             points::parse_text_points(path, &read_text(path)?, points::Separator::Comma)
@@ -553,6 +592,7 @@ pub fn load_points(path: &Path) -> Result<Vec<Point3<f64>>, ObserveError> {
 
 /// Loads a mesh (`.off`, `.obj`, or a `.ply` with faces).
 pub fn load_mesh(path: &Path) -> Result<Mesh, ObserveError> {
+    check_regular_file(path)?;
     let mesh = match Format::from_path(path)? {
         Format::Off => mesh::parse_off(path, &read_text(path)?)?,
         Format::Obj => mesh::parse_obj(path, &read_text(path)?)?,
@@ -607,6 +647,7 @@ fn attach_image(obs: &mut Observation, opts: &ObserveOptions) -> Result<(), Obse
 /// Loads a file as observations: one per view for point clouds and meshes, one for a mask
 /// image, one or more for a COCO selection. See the module documentation.
 pub fn load(path: &Path, opts: &ObserveOptions) -> Result<Vec<Observation>, ObserveError> {
+    check_regular_file(path)?;
     let format = match opts.format {
         Some(f) => f,
         None => Format::from_path(path)?,

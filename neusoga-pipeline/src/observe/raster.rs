@@ -158,6 +158,7 @@ pub fn image_to_mask(img: &DynamicImage, opts: &ObserveOptions) -> Array2<bool> 
 
 /// Loads a mask image (see [`image_to_mask`]).
 pub fn load_mask_image(path: &Path, opts: &ObserveOptions) -> Result<Array2<bool>, ObserveError> {
+    super::check_regular_file(path)?;
     let img = decode_image(path, opts)?;
     Ok(image_to_mask(&img, opts))
 }

@@ -85,7 +85,9 @@ impl Overlap {
 pub struct PipelineOptions {
     /// Parameter mode. Default: [`Preset::ErrorBounded`].
     pub preset: Preset,
-    /// Maximum boundary error E in px (error-bounded mode); finite, > 0. Default: 1.0.
+    /// Maximum boundary error E in px (error-bounded mode); finite, > 0, and at most the
+    /// observation's larger side (a wider bound constrains nothing; checked by
+    /// [`PipelineOptions::validate_for`]). Default: 1.0.
     pub max_error: f64,
     /// Kernel B-spline degree d, at most [`neusoga_areaspline::MAX_DEGREE`]. Default: 3 (C³
     /// field).
@@ -201,11 +203,27 @@ impl PipelineOptions {
         self
     }
 
+    /// Checks the options against an observation of `rows × cols` pixels: `max_error` at most
+    /// the larger side.
+    pub fn validate_for(&self, rows: usize, cols: usize) -> Result<(), PipelineError> {
+        let side = rows.max(cols);
+        if self.max_error > side as f64 {
+            return Err(PipelineError::InvalidOption {
+                field: "max_error".into(),
+                value: short_number(self.max_error),
+                expected: format!(
+                    "at most the observation's larger side, {side} px (a wider bound constrains nothing)"
+                ),
+            });
+        }
+        Ok(())
+    }
+
     /// Checks the options; the error names the first bad field.
     pub fn validate(&self) -> Result<(), PipelineError> {
         let bad = |field: &str, value: f64, expect: &str| PipelineError::InvalidOption {
             field: field.to_string(),
-            value: value.to_string(),
+            value: short_number(value),
             expected: expect.to_string(),
         };
         if !(self.max_error.is_finite() && self.max_error > 0.0) {
@@ -310,4 +328,14 @@ impl Parameters {
 /// in the error-bounded mode (so small canvases keep the paper's σ's).
 fn size_scale(rows: usize, cols: usize) -> f64 {
     rows.max(cols) as f64 / 512.0
+}
+
+/// `x` for a message: as written (`2.5`, `-1`) in the usual range, in exponent form (`1e-300`)
+/// where the decimal form would run to hundreds of digits.
+pub(crate) fn short_number(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-4..1e16).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        x.to_string()
+    }
 }
