@@ -248,7 +248,14 @@ proptest! {
     }
 
     #[test]
-    fn polygons_match_brute_force(pts in prop::collection::vec((0.0f64..40.0, 0.0f64..30.0), 3..12)) {
+    fn polygons_match_the_coco_walk(pts in prop::collection::vec((-3.0f64..45.0, -3.0f64..34.0), 3..12)) {
+        let poly: Vec<f64> = pts.iter().flat_map(|&(x, y)| [x, y]).collect();
+        let fast = rasterize_polygons(std::slice::from_ref(&poly), 30, 40);
+        prop_assert_eq!(fast, coco_walk(&poly, 30, 40));
+    }
+
+    #[test]
+    fn polygons_differ_from_the_centre_rule_only_at_the_edges(pts in prop::collection::vec((0.0f64..40.0, 0.0f64..30.0), 3..12)) {
         let poly: Vec<f64> = pts.iter().flat_map(|&(x, y)| [x, y]).collect();
         let fast = rasterize_polygons(std::slice::from_ref(&poly), 30, 40);
         let n = pts.len();
@@ -267,8 +274,9 @@ proptest! {
                 let s = if l2 > 0.0 { (((px - xi) * e.0 + (py - yi) * e.1) / l2).clamp(0.0, 1.0) } else { 0.0 };
                 near = near.min(((xi + e.0 * s - px).powi(2) + (yi + e.1 * s - py).powi(2)).sqrt());
             }
+            // the COCO rule tests the centres against a boundary quantised to 1/5 px
             if v != inside {
-                prop_assert!(near < 1e-7, "pixel ({}, {}) differs, {} from an edge", r, c, near);
+                prop_assert!(near < 0.5, "pixel ({}, {}) differs, {} from an edge", r, c, near);
             }
         }
     }
@@ -591,4 +599,90 @@ fn closing_keeps_real_gaps_open() {
         "plate not solid"
     );
     assert!(gap.y > 0.0 && (gap.y as usize) < h && (gap.x as usize) < w);
+}
+
+/// The COCO API's polygon rule transcribed step by step (every upsampled point of every edge
+/// walked, as `rleFrPoly` does): the reference the direct crossings must equal.
+fn coco_walk(xy: &[f64], h: usize, w: usize) -> Array2<bool> {
+    let k = xy.len() / 2;
+    let up = |v: f64| (5.0 * v + 0.5) as i64;
+    let x: Vec<i64> = (0..=k).map(|j| up(xy[2 * (j % k)])).collect();
+    let y: Vec<i64> = (0..=k).map(|j| up(xy[2 * (j % k) + 1])).collect();
+    let (mut u, mut v) = (Vec::new(), Vec::new());
+    for j in 0..k {
+        let (mut xs, mut xe, mut ys, mut ye) = (x[j], x[j + 1], y[j], y[j + 1]);
+        let (dx, dy) = ((xe - xs).abs(), (ys - ye).abs());
+        let flip = (dx >= dy && xs > xe) || (dx < dy && ys > ye);
+        if flip {
+            std::mem::swap(&mut xs, &mut xe);
+            std::mem::swap(&mut ys, &mut ye);
+        }
+        if dx >= dy {
+            let s = (ye - ys) as f64 / dx as f64;
+            for d in 0..=dx {
+                let t = if flip { dx - d } else { d };
+                u.push(t + xs);
+                v.push((ys as f64 + s * t as f64 + 0.5) as i64);
+            }
+        } else {
+            let s = (xe - xs) as f64 / dy as f64;
+            for d in 0..=dy {
+                let t = if flip { dy - d } else { d };
+                v.push(t + ys);
+                u.push((xs as f64 + s * t as f64 + 0.5) as i64);
+            }
+        }
+    }
+    let mut a: Vec<u64> = Vec::new();
+    for j in 1..u.len() {
+        if u[j] == u[j - 1] {
+            continue;
+        }
+        let xd = (u[j].min(u[j - 1]) as f64 + 0.5) / 5.0 - 0.5;
+        if xd.floor() != xd || xd < 0.0 || xd > (w - 1) as f64 {
+            continue;
+        }
+        let yd = ((v[j].min(v[j - 1]) as f64 + 0.5) / 5.0 - 0.5)
+            .clamp(0.0, h as f64)
+            .ceil();
+        a.push(xd as u64 * h as u64 + yd as u64);
+    }
+    a.sort_unstable();
+    let mut mask = Array2::from_elem((h, w), false);
+    let (mut on, mut from) = (false, 0u64);
+    for t in a.into_iter().chain(std::iter::once((h * w) as u64)) {
+        for i in from..t.min((h * w) as u64) {
+            if on {
+                mask[[(i % h as u64) as usize, (i / h as u64) as usize]] = true;
+            }
+        }
+        on = !on;
+        from = t;
+    }
+    mask
+}
+
+/// Masks from polygons equal pycocotools' (`frPyObjects` + `merge` + `decode`, as
+/// `COCO.annToMask`) on the cases `scripts/pycocotools-polygons.py` generated with it.
+#[test]
+fn polygons_equal_pycocotools() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data/pycocotools_polygons.json");
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(path).unwrap()).unwrap();
+    let cases = v["cases"].as_array().unwrap();
+    assert!(cases.len() >= 60);
+    for (i, c) in cases.iter().enumerate() {
+        let (h, w) = (
+            c["height"].as_u64().unwrap() as usize,
+            c["width"].as_u64().unwrap() as usize,
+        );
+        let polys: Vec<Vec<f64>> = serde_json::from_value(c["polygons"].clone()).unwrap();
+        let expected: Vec<u64> = serde_json::from_value(c["counts"].clone()).unwrap();
+        let mask = rasterize_polygons(&polys, h, w);
+        assert_eq!(
+            decode_rle(&expected, h, w).unwrap(),
+            mask,
+            "case {i}: {polys:?} on {h}x{w}"
+        );
+    }
 }

@@ -132,6 +132,27 @@ fn chair_cloud_keeps_real_gaps() {
     assert!(bg * 2 > tot, "legs merged: {bg} of {tot} background");
 }
 
+/// The distance from `(px, py)` to the nearest edge of `polys`.
+fn edge_distance(polys: &[Vec<f64>], px: f64, py: f64) -> f64 {
+    let mut near = f64::INFINITY;
+    for p in polys {
+        let n = p.len() / 2;
+        for i in 0..n {
+            let j = (i + 1) % n;
+            let (xi, yi, xj, yj) = (p[2 * i], p[2 * i + 1], p[2 * j], p[2 * j + 1]);
+            let (ex, ey) = (xj - xi, yj - yi);
+            let l2 = ex * ex + ey * ey;
+            let s = if l2 > 0.0 {
+                (((px - xi) * ex + (py - yi) * ey) / l2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            near = near.min((xi + ex * s - px).hypot(yi + ey * s - py));
+        }
+    }
+    near
+}
+
 fn brute_polygon(poly: &[f64], h: usize, w: usize) -> Array2<bool> {
     // Even-odd ray casting at pixel centres, written independently of the scanline rasteriser.
     let n = poly.len() / 2;
@@ -177,7 +198,10 @@ fn coco_mini_annotations_decode() {
                 assert_eq!(&observe::rle_from_string(&s).unwrap(), counts);
             }
             CocoSegmentation::Polygons(polys) => {
-                // Independent reference: brute-force point-in-polygon per pixel centre.
+                // Independent reference: brute-force point-in-polygon per pixel centre. The COCO
+                // API's rule (which the decoder follows, `tests/observe.rs` checks it against
+                // pycocotools) tests the centres against a boundary quantised to 1/5 px: the
+                // two differ only at centres within half a pixel of an edge.
                 if checked_polys < 40 {
                     let mut reference = Array2::from_elem(m.dim(), false);
                     for p in polys {
@@ -186,8 +210,16 @@ fn coco_mini_annotations_decode() {
                             .and(&b)
                             .for_each(|x, &y| *x |= y);
                     }
-                    let diff = m.iter().zip(&reference).filter(|(x, y)| x != y).count();
-                    assert!(diff <= 2, "annotation {}: {diff} pixels differ", a.id);
+                    for (((r, c), x), y) in m.indexed_iter().zip(&reference) {
+                        if x != y {
+                            let d = edge_distance(polys, c as f64 + 0.5, r as f64 + 0.5);
+                            assert!(
+                                d < 0.5,
+                                "annotation {}: pixel ({r}, {c}) {d} px from an edge",
+                                a.id
+                            );
+                        }
+                    }
                     checked_polys += 1;
                 }
                 // The file's area is the reference decoder's polygon area; large objects agree

@@ -1,13 +1,14 @@
 //! COCO `instances_*.json`: streaming parse, selection, polygon and RLE masks.
 //!
-//! Masks are `height × width` (the annotation's image). A polygon covers the pixels whose
-//! centre `(c + 0.5, r + 0.5)` it contains (even-odd rule per polygon; the polygons of one
-//! object are united). RLE counts run over the image in column-major order starting with a
+//! Masks are `height × width` (the annotation's image). Polygons become masks exactly as the
+//! COCO API's `annToMask` makes them ([`rasterize_polygons`]: the pixel centres tested on a
+//! boundary quantised to 1/5 px; the polygons of one object united). RLE counts run over the image in column-major order starting with a
 //! run of zeros, as in the COCO API; the compressed string form is the COCO API's LEB128-like
 //! encoding (6-bit groups offset by 48, counts after the second stored as differences to the
 //! count two places before), implemented by [`rle_to_string`] and [`rle_from_string`].
 
 mod json;
+mod poly;
 mod rle;
 mod select;
 mod shape;
@@ -19,8 +20,9 @@ use ndarray::Array2;
 
 use super::error::{io_error, ObserveError};
 use json::field_err;
+pub use poly::rasterize_polygons;
 use rle::decode_inner;
-pub use rle::{decode_rle, encode_rle, rasterize_polygons, rle_from_string, rle_to_string};
+pub use rle::{decode_rle, encode_rle, rle_from_string, rle_to_string};
 pub(crate) use select::load_coco;
 
 /// An entry of `images`.

@@ -1,34 +1,11 @@
-//! COCO masks: polygons at the pixel centres, and run-length encodings (plain and the COCO
-//! API's compressed strings).
+//! COCO run-length encodings (plain and the COCO API's compressed strings).
 
-use nalgebra::Point2;
 use ndarray::{Array2, ArrayView2};
 
 use std::path::Path;
 
 use super::json::field_err;
 use crate::observe::error::ObserveError;
-
-/// Rasterises COCO polygons `[x0, y0, x1, y1, ...]` onto a `height × width` mask: a pixel is
-/// set when its centre `(c + 0.5, r + 0.5)` is inside some polygon (each polygon by the
-/// even-odd rule of [`neusoga_areaspline::rings_mask`]: a centre exactly on a left edge is
-/// inside, on a right edge outside; the polygons united). Polygons with fewer than three points,
-/// odd length or a non-finite coordinate are ignored.
-pub fn rasterize_polygons(polygons: &[Vec<f64>], height: usize, width: usize) -> Array2<bool> {
-    let mut mask = Array2::from_elem((height, width), false);
-    for poly in polygons {
-        if poly.len() < 6 || poly.len() % 2 != 0 || poly.iter().any(|v| !v.is_finite()) {
-            continue;
-        }
-        let ring: Vec<Point2<f64>> = poly
-            .chunks_exact(2)
-            .map(|p| Point2::new(p[0], p[1]))
-            .collect();
-        let inside = neusoga_areaspline::rings_mask(&[ring], height, width);
-        mask.zip_mut_with(&inside, |m, &i| *m |= i);
-    }
-    mask
-}
 
 pub(super) fn decode_inner(
     counts: &[u64],
