@@ -571,6 +571,83 @@ fn sampled_sphere_becomes_a_solid_disc() {
     assert!(wrong * 2000 < inside, "{wrong} pixels wrong of {inside}");
 }
 
+/// A cloud scaled towards either end of the `f64` range is splatted like the unscaled one: the
+/// point spacing is found in a rescaled frame (squared distances of 1e160 overflow, of 1e-200
+/// underflow), so three separate spheres stay three solid discs.
+#[test]
+fn extreme_cloud_scales_keep_the_spacing() {
+    let mut pts = Vec::new();
+    for (k, offset) in [-3.0, 0.0, 3.0].into_iter().enumerate() {
+        pts.extend(
+            sphere_points(1500 + 100 * k)
+                .into_iter()
+                .map(|p| Point3::new(p.x + offset, p.y, p.z)),
+        );
+    }
+    let opts = ObserveOptions {
+        resolution: 256,
+        ..Default::default()
+    };
+    let (reference, radii) = project_points_with_radii(&pts, &View::Xy, &opts, "one").unwrap();
+    assert_eq!(components(&reference.mask), 3);
+    for s in [1e160, 1e-200, 1e307, -1e-300] {
+        let scaled: Vec<Point3<f64>> = pts.iter().map(|p| p * s).collect();
+        let (o, r) = project_points_with_radii(&scaled, &View::Xy, &opts, "scaled").unwrap();
+        assert!(
+            (r.spacing - radii.spacing).abs() < 1e-6 * radii.spacing,
+            "scale {s}: spacing {} px, unscaled {} px",
+            r.spacing,
+            radii.spacing
+        );
+        let differ = o
+            .mask
+            .iter()
+            .zip(&reference.mask)
+            .filter(|(a, b)| a != b)
+            .count();
+        assert!(differ <= 2 * 256, "scale {s}: {differ} pixels differ");
+        assert_eq!(components(&o.mask), 3, "scale {s}");
+    }
+    // Coordinates whose distances from the centre exceed f64::MAX are refused by name.
+    let far = [
+        Point3::new(-1.7e308, -1.7e308, 0.0),
+        Point3::new(1.7e308, 1.7e308, 1.0),
+    ];
+    let message = project_points_with_radii(&far, &View::Xy, &opts, "far")
+        .unwrap_err()
+        .to_string();
+    assert!(message.contains("spread too far"), "{message}");
+}
+
+/// 8-connected components of a mask, by flood fill.
+fn components(mask: &Array2<bool>) -> usize {
+    let (h, w) = mask.dim();
+    let mut seen = Array2::from_elem((h, w), false);
+    let mut count = 0;
+    for start in (0..h).flat_map(|r| (0..w).map(move |c| (r, c))) {
+        if !mask[start] || seen[start] {
+            continue;
+        }
+        count += 1;
+        seen[start] = true;
+        let mut stack = vec![start];
+        while let Some((r, c)) = stack.pop() {
+            for (dr, dc) in (-1isize..=1).flat_map(|a| (-1isize..=1).map(move |b| (a, b))) {
+                let (rr, cc) = (r as isize + dr, c as isize + dc);
+                if rr < 0 || cc < 0 || rr >= h as isize || cc >= w as isize {
+                    continue;
+                }
+                let q = (rr as usize, cc as usize);
+                if mask[q] && !seen[q] {
+                    seen[q] = true;
+                    stack.push(q);
+                }
+            }
+        }
+    }
+    count
+}
+
 #[test]
 fn closing_keeps_real_gaps_open() {
     // Two parallel sampled plates 0.3 apart (like the slats of a chair back), seen edge-on from

@@ -120,13 +120,8 @@ impl Projection {
                 value: bad,
             });
         }
-        let normalization = Normalization::of(points).ok_or_else(|| ObserveError::Degenerate {
-            path: name.to_path_buf(),
-            message: format!(
-                "{} point(s) that all coincide; expected at least two distinct points",
-                points.len()
-            ),
-        })?;
+        let normalization =
+            Normalization::of(points).ok_or_else(|| unnormalizable(points, name))?;
         let basis = view.basis()?;
         let n = resolution as f64;
         let usable = n * (1.0 - 2.0 * margin);
@@ -188,6 +183,32 @@ impl Projection {
                 s * self.center_uv[1] + a * half + c.dot(&self.basis[1]),
             ],
         }
+    }
+}
+
+/// Why finite `points` have no [`Normalization`]: they all coincide, or their distances from
+/// the centre exceed `f64::MAX`.
+fn unnormalizable(points: &[Point3<f64>], name: &Path) -> ObserveError {
+    let distinct = points.iter().any(|p| *p != points[0]);
+    let message = if distinct {
+        let largest = points
+            .iter()
+            .flat_map(|p| p.coords.iter().map(|c| c.abs()))
+            .fold(0.0f64, f64::max);
+        format!(
+            "coordinates up to {largest:e} spread too far for f64 distances; expected \
+             distances from the centre below {:e} (rescale the input)",
+            f64::MAX
+        )
+    } else {
+        format!(
+            "{} point(s) that all coincide; expected at least two distinct points",
+            points.len()
+        )
+    };
+    ObserveError::Degenerate {
+        path: name.to_path_buf(),
+        message,
     }
 }
 
@@ -324,7 +345,55 @@ pub fn project_mesh(
 /// to the whole set, with a uniform grid. Coincident duplicates are skipped (distance 0 is not a
 /// spacing); the search stops 16 grid rings out, so a far outlier gets the nearest point found
 /// within that range, or none.
+///
+/// Distances are in input units; at extreme scales (|extent| beyond 2^±400) the search runs in a
+/// frame rescaled by a power of two, so that clouds scaled by 1e160 or 1e-200 find the same
+/// neighbours (a distance beyond `f64::MAX` comes back infinite).
 pub fn nearest_neighbor_distances(points: &[Point3<f64>], max_queries: usize) -> Vec<f64> {
+    let (mut distances, unit) = scaled_nearest_neighbor_distances(points, max_queries);
+    if unit != 1.0 {
+        distances.iter_mut().for_each(|d| *d /= unit);
+    }
+    distances
+}
+
+/// [`nearest_neighbor_distances`] in units of `1 / unit`: `unit` is 1 unless the extent is
+/// beyond 2^±400, when it is the power of two that brings the largest half-extent near 1.
+fn scaled_nearest_neighbor_distances(
+    points: &[Point3<f64>],
+    max_queries: usize,
+) -> (Vec<f64>, f64) {
+    let unit = points.first().map_or(1.0, |_| extreme_scale_unit(points));
+    if unit == 1.0 {
+        return (grid_nearest_neighbor_distances(points, max_queries), 1.0);
+    }
+    let rescaled: Vec<Point3<f64>> = points.iter().map(|p| p * unit).collect();
+    (
+        grid_nearest_neighbor_distances(&rescaled, max_queries),
+        unit,
+    )
+}
+
+/// 1, or the power of two `2^-e` (`e` in −1000..=1000) with the cloud's largest half-extent
+/// `≈ 2^e` when that is beyond 2^±400 (squared distances would overflow or underflow).
+fn extreme_scale_unit(points: &[Point3<f64>]) -> f64 {
+    let mut lo = points[0].coords;
+    let mut hi = points[0].coords;
+    for p in points {
+        lo = lo.inf(&p.coords);
+        hi = hi.sup(&p.coords);
+    }
+    let half = (hi * 0.5 - lo * 0.5).amax();
+    let bound = 2f64.powi(400);
+    if !(half.is_finite() && half > 0.0) || (half < bound && half > 1.0 / bound) {
+        return 1.0;
+    }
+    let e = (half.log2().floor() as i64).clamp(-1000, 1000);
+    f64::from_bits(((1023 - e) as u64) << 52)
+}
+
+/// The grid search behind [`nearest_neighbor_distances`], in the points' own units.
+fn grid_nearest_neighbor_distances(points: &[Point3<f64>], max_queries: usize) -> Vec<f64> {
     let n = points.len();
     if n < 2 {
         return Vec::new();
@@ -585,8 +654,9 @@ fn splat_radii(
 ) -> Result<SplatRadii, ObserveError> {
     let po = &opts.points;
     po.validate()?;
-    let mut nn = nearest_neighbor_distances(points, 4096);
-    let px_per_input = proj.pixels_per_unit / proj.normalization.scale;
+    let (mut nn, unit) = scaled_nearest_neighbor_distances(points, 4096);
+    // Pixels per unit of the distances (input units unless the cloud's scale is extreme).
+    let px_per_input = proj.pixels_per_unit / (proj.normalization.scale * unit);
     let spacing = if nn.is_empty() {
         0.0
     } else {
