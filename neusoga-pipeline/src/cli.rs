@@ -78,6 +78,15 @@ pub struct ObserveArgs {
     /// Canvas side in pixels for 3-D inputs.
     #[arg(long, value_name = "N", default_value_t = 512)]
     pub resolution: usize,
+    /// Point clouds: leave out this fraction of the points, those farthest from the median,
+    /// before fitting the canvas (0 to 0.5; far outliers otherwise shrink the rest).
+    #[arg(
+        long,
+        value_name = "F",
+        default_value_t = 0.0,
+        allow_hyphen_values = true
+    )]
+    pub trim: f64,
     /// Mask images: a pixel is object when its luma (or alpha) is above this value (0-255).
     #[arg(long, value_name = "T", default_value_t = 127)]
     pub threshold: u8,
@@ -142,6 +151,10 @@ pub struct PipelineArgs {
     /// error-bounded mode, when the model's boundary strays more than 2E + √2 px from the mask's).
     #[arg(long)]
     pub no_betti_check: bool,
+    /// Refuse observations with more rings (components and holes) than this, before the
+    /// costly stages: noise-like masks (a 1024² random mask has about 72 000).
+    #[arg(long, value_name = "N", default_value_t = crate::pipeline::MAX_RINGS)]
+    pub max_rings: usize,
     /// How parts that are not a partition of the observation are composed.
     #[arg(long, value_enum, default_value_t = CompositionKind::Sum)]
     pub composition: CompositionKind,

@@ -13,7 +13,9 @@ use crate::cli::{
     PresetKind, RunArgs, SegmenterKind,
 };
 use crate::demo;
-use crate::observe::{self, CocoSelection, Format, Instances, Observation, ObserveOptions, View};
+use crate::observe::{
+    self, CocoSelection, Format, Instances, Observation, ObserveOptions, PointOptions, View,
+};
 use crate::outdir::OutputDir;
 use crate::output::{OutputOptions, Report, RunFiles};
 use crate::pipeline::{short_number, Overlap, Pipeline, PipelineError, PipelineOptions, Preset};
@@ -118,6 +120,10 @@ pub fn observe_options(a: &ObserveArgs) -> Result<ObserveOptions, CliError> {
         image: a.image.clone(),
         format,
         coco,
+        points: PointOptions {
+            trim: a.trim,
+            ..PointOptions::DEFAULT
+        },
         ..ObserveOptions::default()
     })
 }
@@ -133,6 +139,7 @@ pub fn pipeline_options(a: &PipelineArgs) -> Result<PipelineOptions, CliError> {
         degree: a.degree,
         radius: a.radius,
         betti_check: !a.no_betti_check,
+        max_rings: a.max_rings,
         overlap: match a.composition {
             CompositionKind::Sum => Overlap::Partition,
             CompositionKind::SmoothUnion => Overlap::SmoothUnion,
@@ -221,9 +228,11 @@ fn process(
         let a = pipeline.run(o).map_err(|e| {
             let msg = format!("{} ({}): {}", o.source, o.view, one_line(&e));
             match e {
-                PipelineError::EmptyObservation { .. } | PipelineError::InvalidOption { .. } => {
-                    CliError::BadInput(msg)
-                }
+                PipelineError::EmptyObservation { .. }
+                | PipelineError::EmptyModel { .. }
+                | PipelineError::TooManyRings { .. }
+                | PipelineError::Geometry(neusoga_scalespace::GeomError::TooManyRings { .. })
+                | PipelineError::InvalidOption { .. } => CliError::BadInput(msg),
                 _ => CliError::Runtime(msg),
             }
         })?;
@@ -266,11 +275,34 @@ fn truncate(s: &str, n: usize) -> String {
     }
 }
 
+/// Adds to each observation the options of the command line that do not apply to `input`.
+fn note_ignored_options(
+    observations: &mut [Observation],
+    o: &ObserveArgs,
+    p: &PipelineArgs,
+    input: &Path,
+    oopts: &ObserveOptions,
+) {
+    let format = oopts.format.or_else(|| Format::from_path(input).ok());
+    let ignored = crate::applies::ignored_options(o, p, format);
+    for obs in observations {
+        obs.warnings.extend(ignored.iter().cloned());
+    }
+}
+
+/// A report's warnings as `warning: …` lines on stderr.
+fn print_warnings(r: &Report) {
+    for w in &r.warnings {
+        eprintln!("warning: {} ({}): {w}", r.input, r.view);
+    }
+}
+
 /// `neusoga run`.
 pub fn run(a: &RunArgs) -> Result<(), CliError> {
     let oopts = observe_options(&a.observe)?;
     let mut pipeline = build_pipeline(&a.pipeline)?;
-    let observations = load(&a.input, &oopts)?;
+    let mut observations = load(&a.input, &oopts)?;
+    note_ignored_options(&mut observations, &a.observe, &a.pipeline, &a.input, &oopts);
     let out = OutputOptions {
         world: a.pipeline.world,
         reports_only: false,
@@ -290,6 +322,7 @@ pub fn run(a: &RunArgs) -> Result<(), CliError> {
     staged.publish()?;
     for (_, files) in &done {
         if let Some(r) = &files.report {
+            print_warnings(r);
             println!("{}", summary_line(r));
         }
     }
@@ -538,7 +571,8 @@ fn batch_job(
     if let Some(v) = job.view {
         o.views = vec![v];
     }
-    let observations = load(&job.input, &o)?;
+    let mut observations = load(&job.input, &o)?;
+    note_ignored_options(&mut observations, &a.observe, &a.pipeline, &job.input, &o);
     let mut pipeline = build_pipeline(&a.pipeline)?;
     let done = process(&mut pipeline, &observations, out_opts)?;
     let names = folder_names(&observations);
@@ -585,8 +619,9 @@ fn run_jobs(
                 line: format!("{label}: {e}"),
                 bad_input: e.exit_code() == 2,
             });
-            if let Err(e) = &entry {
-                bar.suspend(|| eprintln!("error: {}", e.line));
+            match &entry {
+                Err(e) => bar.suspend(|| eprintln!("error: {}", e.line)),
+                Ok(reports) => bar.suspend(|| reports.iter().for_each(print_warnings)),
             }
             if let Ok(mut g) = results.lock() {
                 g.push((i, entry));
@@ -698,6 +733,7 @@ pub fn demo_cmd(a: &DemoArgs) -> Result<(), CliError> {
     staged.publish()?;
     for (_, files) in &done {
         if let Some(r) = &files.report {
+            print_warnings(r);
             println!("{}", summary_line(r));
         }
     }

@@ -266,6 +266,7 @@ pub fn demo_observations(resolution: usize) -> Result<Vec<Observation>, ObserveE
         source: "demo-bicycle".into(),
         view: "image".into(),
         input_points: 0,
+        warnings: Vec::new(),
     });
     Ok(out)
 }

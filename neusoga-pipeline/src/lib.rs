@@ -34,6 +34,7 @@
 //! * [`demo`]: built-in observations for `neusoga demo`;
 //! * [`cli`] and [`commands`]: the `neusoga` command-line tool.
 
+pub mod applies;
 pub mod artifacts;
 pub mod canvas;
 mod check;
@@ -48,8 +49,10 @@ pub mod pipeline;
 pub mod render;
 mod schedule;
 mod stages;
+pub mod warning;
 
 pub use pipeline::{Abstraction, Overlap, Pipeline, PipelineError, PipelineOptions, Preset};
+pub use warning::Warning;
 
 /// Stage S: symbol — the Implicit Area Spline and its models ([`neusoga_areaspline`]).
 pub use neusoga_areaspline as areaspline;

@@ -15,6 +15,7 @@ use crate::artifacts::{self, ArtifactError};
 use crate::observe::{Frame, Observation};
 use crate::pipeline::{self, Abstraction, KernelChoice, Parameters, PartsGeometry, Timings};
 use crate::render;
+use crate::Warning;
 
 /// The model of an abstraction re-expressed in world units through `frame`: every ring point
 /// mapped by the frame (rings reversed when the frame flips orientation, so outer rings keep a
@@ -111,6 +112,9 @@ pub struct Report {
     pub kernel: KernelChoice,
     /// Features of the observation lost in the model, with reasons.
     pub lost: Vec<pipeline::LostFeature>,
+    /// What the run did that its user may not expect ([`Observation::warnings`], then
+    /// [`Warning::TopologyChanged`] when the Betti numbers differ).
+    pub warnings: Vec<Warning>,
     /// Milliseconds per stage.
     pub timings_ms: Timings,
 }
@@ -148,9 +152,23 @@ impl Report {
             compression: m.compression,
             kernel: a.kernel.clone(),
             lost: m.lost.clone(),
+            warnings: warnings(obs, m),
             timings_ms: a.timings,
         })
     }
+}
+
+/// The observation's warnings, and the change of Betti numbers.
+fn warnings(obs: &Observation, m: &pipeline::Metrics) -> Vec<Warning> {
+    let mut warnings = obs.warnings.clone();
+    let (o, g) = (m.betti_observation, m.betti_model);
+    if o != g {
+        warnings.push(Warning::TopologyChanged {
+            observed: [o.b0, o.b1],
+            model: [g.b0, g.b1],
+        });
+    }
+    warnings
 }
 
 /// One part of the segmentation in `report.json`.

@@ -121,7 +121,7 @@ pub use error::PipelineError;
 pub(crate) use options::short_number;
 pub use options::{
     corner_cut, Overlap, Parameters, PipelineOptions, Preset, CORNER_FACTOR, DP_FACTOR,
-    KEEP_TRACED_AREA, KEEP_TRACED_WIDTH, MIN_AREA_RATIO, MIN_RING_AREA, MIN_RING_LENGTH,
+    KEEP_TRACED_AREA, KEEP_TRACED_WIDTH, MAX_RINGS, MIN_AREA_RATIO, MIN_RING_AREA, MIN_RING_LENGTH,
     SIGMA_FINE_FACTOR, TAU_FACTOR,
 };
 
@@ -240,6 +240,13 @@ impl Pipeline {
         });
         let (edt, topology, early) =
             schedule::front(self.extractor.as_ref(), obs, early, &mut timings)?;
+        let rings = topology.betti.b0 + topology.betti.b1;
+        if rings > options.max_rings {
+            return Err(PipelineError::TooManyRings {
+                rings,
+                limit: options.max_rings,
+            });
+        }
         let plan = RadiusPlan::new(options, budget, &topology);
 
         // P, and the first synthesis of the mask's geometry beside it
@@ -316,6 +323,17 @@ impl Pipeline {
             radius: kernel.radius(),
             reach: options.boundary_reach(),
         };
+        if !any_object(&model_mask) {
+            return Err(PipelineError::EmptyModel {
+                pixels: obs.mask.iter().filter(|&&b| b).count(),
+                // the components lost are the whole model: the reasons are the rest
+                lost: measured
+                    .lost(neusoga_topo::Betti { b0: 0, b1: 0 })
+                    .into_iter()
+                    .filter(|l| !matches!(l, LostFeature::Components { .. }))
+                    .collect(),
+            });
+        }
         let (boundary, metrics) = measure(options.metrics, &model, &measured, &mut timings)?;
         timings.total = ms(t_run);
         let Perception {

@@ -2,18 +2,10 @@
 //! errors for bad inputs, no partial files on failure, and a small end-to-end run + eval.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn neusoga(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_neusoga"))
-        .args(args)
-        .output()
-        .expect("run neusoga")
-}
+mod cli_common;
 
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use cli_common::{neusoga, stderr};
 
 /// Exit code 2 and exactly one line on stderr starting with `error:`; returns the line.
 fn bad_input(args: &[&str]) -> String {

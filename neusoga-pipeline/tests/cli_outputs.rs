@@ -3,18 +3,11 @@
 //! umask's file modes; the job count bounded; SIGTERM leaves no staging folder.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn neusoga(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_neusoga"))
-        .args(args)
-        .output()
-        .expect("run neusoga")
-}
+mod cli_common;
 
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use cli_common::{neusoga, stderr};
 
 fn names(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)

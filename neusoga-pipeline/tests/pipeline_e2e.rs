@@ -250,6 +250,7 @@ fn a_mask_without_background_is_the_whole_canvas() {
             source: "full".into(),
             view: "image".into(),
             input_points: 0,
+            warnings: Vec::new(),
         };
         let a = Pipeline::new(PipelineOptions::default())
             .run(&obs)

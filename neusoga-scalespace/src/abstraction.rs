@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{check_nonneg, check_positive, GeomError};
 use crate::refine::{settle, Curve, CurveSource};
 use crate::smooth::{fuse, resample_closed, Fusion, FusionOptions};
-use crate::trace::{trace, Connectivity, Contour, TraceOptions};
+use crate::trace::{trace_up_to, Connectivity, Contour, TraceOptions};
 use crate::{Ring, Rings};
 
 /// All parameters of the geometry stage, with the paper's defaults.
@@ -60,6 +60,11 @@ pub struct GeometryOptions {
     /// Default: 0.0.
     #[serde(default)]
     pub min_area_ratio: f64,
+    /// The most traced rings (components and holes) [`abstract_mask`] takes; more is
+    /// [`GeomError::TooManyRings`], found right after tracing, before the costly steps (random
+    /// noise has a ring every few pixels). `None` is no limit. Default: `None`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_rings: Option<usize>,
 }
 
 fn default_keep_traced_area() -> f64 {
@@ -83,7 +88,14 @@ impl GeometryOptions {
         keep_traced_area: 0.0,
         keep_traced_width: 0.0,
         min_area_ratio: 0.0,
+        max_rings: None,
     };
+
+    /// Sets [`GeometryOptions::max_rings`].
+    pub fn with_max_rings(mut self, value: Option<usize>) -> Self {
+        self.max_rings = value;
+        self
+    }
 
     /// Sets [`GeometryOptions::connectivity`].
     pub fn with_connectivity(mut self, value: Connectivity) -> Self {
@@ -243,6 +255,24 @@ pub enum DropReason {
     },
 }
 
+impl std::fmt::Display for DropReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            DropReason::TooShort { length } => write!(
+                f,
+                "perimeter {length:.2} px is below the minimum ring length (min_ring_length)"
+            ),
+            DropReason::TooSmall { area } => write!(
+                f,
+                "area {area:.2} px² is below the minimum ring area (min_ring_area)"
+            ),
+            DropReason::ParentDropped { parent } => {
+                write!(f, "its enclosing ring {parent} was dropped")
+            }
+        }
+    }
+}
+
 /// A traced ring that was dropped.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DroppedRing {
@@ -350,12 +380,14 @@ pub fn abstract_mask(
     opts: &GeometryOptions,
 ) -> Result<MaskGeometry, GeomError> {
     opts.validate()?;
-    let contours = trace(
-        mask,
-        &TraceOptions {
-            connectivity: opts.connectivity,
-        },
-    );
+    let limit = opts.max_rings.unwrap_or(usize::MAX);
+    let trace_options = TraceOptions {
+        connectivity: opts.connectivity,
+    };
+    let contours = trace_up_to(mask, &trace_options, limit);
+    if contours.len() > limit {
+        return Err(GeomError::TooManyRings { limit });
+    }
     let (kept, dropped) = drop_rings(&contours, opts);
     // resample and fuse every kept ring (independent: concurrently with `parallel`)
     let build = |&ci: &usize| -> Result<Fusion, GeomError> {
@@ -573,6 +605,27 @@ fn contour_deviation(cu: &Curve, traced: &[Point2<f64>]) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn max_rings_stops_at_the_limit() {
+        // 2×2 blocks 2 px apart: 64 components
+        let mask = ndarray::Array2::from_shape_fn((32, 32), |(r, c)| r % 4 < 2 && c % 4 < 2);
+        let all = abstract_mask(mask.view(), &GeometryOptions::DEFAULT).unwrap();
+        assert_eq!(all.contours.len(), 64);
+        let exact = GeometryOptions::DEFAULT.with_max_rings(Some(64));
+        assert_eq!(abstract_mask(mask.view(), &exact).unwrap(), all);
+        let under = GeometryOptions::DEFAULT.with_max_rings(Some(63));
+        let e = abstract_mask(mask.view(), &under).unwrap_err();
+        assert!(matches!(e, GeomError::TooManyRings { limit: 63 }), "{e}");
+        assert!(e.to_string().contains("more than 63 rings"), "{e}");
+        // the traced prefix stops one ring past the limit
+        let first = trace_up_to(mask.view(), &TraceOptions::default(), 10);
+        assert_eq!(first.len(), 11);
+        assert_eq!(
+            first[..],
+            crate::trace(mask.view(), &TraceOptions::default())[..11]
+        );
+    }
 
     #[test]
     fn options_defaults_builders_and_validation() {

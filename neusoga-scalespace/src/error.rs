@@ -39,6 +39,12 @@ pub enum GeomError {
         /// Number of pixels of the label image.
         pixels: usize,
     },
+    /// The mask has more rings than [`crate::GeometryOptions::max_rings`] allows.
+    #[error("the mask has more than {limit} rings (components and holes), the limit")]
+    TooManyRings {
+        /// The limit.
+        limit: usize,
+    },
     /// An option is out of range.
     #[error("option `{name}` = {value} is out of range: {expected}")]
     InvalidOption {

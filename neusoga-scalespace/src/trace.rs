@@ -124,6 +124,16 @@ pub(crate) const DY: [i64; 4] = [0, 1, 0, -1];
 /// assert!(rings[1].is_hole && rings[1].parent == Some(0));
 /// ```
 pub fn trace(mask: ArrayView2<bool>, opts: &TraceOptions) -> Vec<Contour> {
+    trace_up_to(mask, opts, usize::MAX)
+}
+
+/// [`trace`], stopping as soon as it has found more than `limit` rings (then it returns those
+/// `limit + 1` rings, without their hierarchy): a bound on the work spent on noise-like masks.
+pub(crate) fn trace_up_to(
+    mask: ArrayView2<bool>,
+    opts: &TraceOptions,
+    limit: usize,
+) -> Vec<Contour> {
     let (rows, cols) = mask.dim();
     if rows == 0 || cols == 0 {
         return Vec::new();
@@ -157,6 +167,7 @@ pub fn trace(mask: ArrayView2<bool>, opts: &TraceOptions) -> Vec<Contour> {
         &cracks,
         &row_start,
         opts.connectivity == Connectivity::Eight,
+        limit,
     )
 }
 
@@ -217,6 +228,7 @@ fn trace_padded(
     cracks: &[u32],
     row_start: &[usize],
     eight: bool,
+    limit: usize,
 ) -> Vec<Contour> {
     let w = cols + 2;
     let mut out: Vec<Contour> = Vec::new();
@@ -244,6 +256,9 @@ fn trace_padded(
                     depth: 0,
                     signed_area,
                 });
+                if out.len() > limit {
+                    return out;
+                }
             }
             last = Some(x);
         }

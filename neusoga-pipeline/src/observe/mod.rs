@@ -72,6 +72,7 @@ mod coco;
 mod error;
 mod frame;
 mod mesh;
+mod outliers;
 mod parse;
 mod ply;
 mod points;
@@ -91,6 +92,7 @@ pub use coco::{
 pub use error::ObserveError;
 pub use frame::{Frame, View};
 pub use mesh::Mesh;
+pub use outliers::{outlier_warning, trim_points, OUTLIER_FACTOR, OUTLIER_SHARE};
 pub use parse::{parse_coco, parse_mask_image, parse_mesh, parse_points, MEMORY};
 pub use project::{
     close_mask, fill_small_holes, fill_triangle, nearest_neighbor_distances, project_mesh,
@@ -119,6 +121,8 @@ pub struct Observation {
     /// Size of the input: points of a cloud, vertices of a mesh, polygon vertices of a COCO
     /// polygon annotation, boundary pixels of a mask image or RLE.
     pub input_points: usize,
+    /// What loading it did that its user may not expect (far points, trimmed points).
+    pub warnings: Vec<crate::Warning>,
 }
 
 impl Observation {
@@ -139,6 +143,7 @@ impl Observation {
     pub fn from_mask(mask: Array2<bool>, source: impl Into<String>) -> Self {
         Self {
             input_points: boundary_pixels(&mask),
+            warnings: Vec::new(),
             mask,
             image: None,
             frame: Frame::identity(),
@@ -266,6 +271,10 @@ pub struct PointOptions {
     pub splat_radius: Option<f64>,
     /// A fixed closing radius in pixels instead of the rule (finite, `>= 0`). Default: `None`.
     pub closing_radius: Option<f64>,
+    /// Leave out the `⌈trim·n⌉` of the `n` points farthest from the per-axis median before
+    /// the canvas is fitted (outliers that would shrink the rest to a few pixels), in
+    /// `[0, 0.5)`; reported as [`crate::Warning::Trimmed`]. Default: 0 (every point).
+    pub trim: f64,
 }
 
 impl PointOptions {
@@ -278,6 +287,7 @@ impl PointOptions {
         hole_radius: None,
         splat_radius: None,
         closing_radius: None,
+        trim: 0.0,
     };
 
     /// Sets [`PointOptions::spacing_quantile`].
@@ -316,6 +326,12 @@ impl PointOptions {
         self
     }
 
+    /// Sets [`PointOptions::trim`].
+    pub fn with_trim(mut self, value: f64) -> Self {
+        self.trim = value;
+        self
+    }
+
     /// Sets [`PointOptions::closing_radius`].
     pub fn with_closing_radius(mut self, value: Option<f64>) -> Self {
         self.closing_radius = value;
@@ -323,7 +339,8 @@ impl PointOptions {
     }
 
     /// Checks the ranges the point-cloud projection refuses: the fixed radii finite and
-    /// `>= 0`, `spacing_quantile` in `[0, 1]` (the same errors as [`load`] of a point cloud).
+    /// `>= 0`, `spacing_quantile` in `[0, 1]`, `trim` in `[0, 0.5)` (the same errors as
+    /// [`load`] of a point cloud).
     pub fn validate(&self) -> Result<(), ObserveError> {
         for (name, v) in [
             ("points.splat_radius", self.splat_radius),
@@ -343,6 +360,15 @@ impl PointOptions {
             return Err(ObserveError::InvalidOption {
                 option: "points.spacing_quantile".into(),
                 message: format!("expected 0..=1, found {}", self.spacing_quantile),
+            });
+        }
+        if !(self.trim.is_finite() && (0.0..0.5).contains(&self.trim)) {
+            return Err(ObserveError::InvalidOption {
+                option: "points.trim".into(),
+                message: format!(
+                    "expected a fraction of the points in [0, 0.5), found {}",
+                    crate::pipeline::short_number(self.trim)
+                ),
             });
         }
         Ok(())

@@ -1,5 +1,6 @@
 //! Normalisation, orthographic projection and rasterisation of 3-D data.
 
+use std::borrow::Cow;
 use std::path::Path;
 
 use nalgebra::{Point2, Point3, Vector3};
@@ -8,7 +9,9 @@ use ndarray::{Array2, ArrayView2};
 use super::error::ObserveError;
 use super::frame::{Frame, View};
 use super::mesh::Mesh;
+use super::outliers::{outlier_warning, robust_norm, trim_points};
 use super::{Fit, Observation, ObserveOptions};
+use crate::Warning;
 
 /// The similarity that maps 3-D data into the unit ball: `p ↦ (p − center) / scale`.
 ///
@@ -39,15 +42,7 @@ impl Normalization {
         let center = Point3::from(lo * 0.5 + hi * 0.5);
         let scale = points
             .iter()
-            .map(|p| {
-                let d = p - center;
-                let m = d.amax();
-                if m > 0.0 {
-                    m * (d / m).norm()
-                } else {
-                    0.0
-                }
-            })
+            .map(|p| robust_norm(&(p - center)))
             .fold(0.0f64, f64::max);
         (scale.is_finite() && scale > 0.0).then_some(Normalization { center, scale })
     }
@@ -338,6 +333,7 @@ pub fn project_mesh(
         source: source.to_string(),
         view: view.name(),
         input_points: mesh.vertices.len(),
+        warnings: Vec::new(),
     })
 }
 
@@ -619,6 +615,10 @@ pub fn project_points_with_radii(
     source: &str,
 ) -> Result<(Observation, SplatRadii), ObserveError> {
     let name = Path::new(source);
+    opts.points.validate()?;
+    let input_points = points.len();
+    let (kept, warning) = trimmed(points, opts.points.trim);
+    let points = kept.as_ref();
     let proj = Projection::new(points, view, opts.resolution, opts.margin, opts.fit, name)?;
     let radii = splat_radii(points, &proj, opts)?;
     let n = opts.resolution;
@@ -641,10 +641,26 @@ pub fn project_points_with_radii(
             frame: proj.frame(),
             source: source.to_string(),
             view: view.name(),
-            input_points: points.len(),
+            input_points,
+            warnings: warning.into_iter().collect(),
         },
         radii,
     ))
+}
+
+/// The points that [`PointOptions::trim`](super::PointOptions::trim) keeps, with the warning
+/// that says how many it left out, or (without trimming) the warning about far outliers.
+fn trimmed(points: &[Point3<f64>], trim: f64) -> (Cow<'_, [Point3<f64>]>, Option<Warning>) {
+    if trim > 0.0 {
+        let kept = trim_points(points, trim);
+        let warning = Warning::Trimmed {
+            points: points.len() - kept.len(),
+            of: points.len(),
+        };
+        (Cow::Owned(kept), Some(warning))
+    } else {
+        (Cow::Borrowed(points), outlier_warning(points))
+    }
 }
 
 fn splat_radii(

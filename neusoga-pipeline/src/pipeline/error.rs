@@ -25,6 +25,28 @@ pub enum PipelineError {
         /// Object pixels.
         pixels: usize,
     },
+    /// The model has no pixel although the observation has some (every ring was dropped, or
+    /// the kernel smoothed every part away): a degenerate result, not a model.
+    #[error(
+        "the model is empty although the observation has {pixels} object pixel(s): {}",
+        lost_sentence(lost)
+    )]
+    EmptyModel {
+        /// The observation's object pixels.
+        pixels: usize,
+        /// What the model lost, with the reason.
+        lost: Vec<crate::stages::LostFeature>,
+    },
+    /// The observation has more rings than [`crate::PipelineOptions::max_rings`] allows.
+    #[error(
+        "the observation has {rings} rings (components and holes), more than max_rings = {limit}: a noise-like mask, whose cost grows with its rings (raise the limit to run it anyway)"
+    )]
+    TooManyRings {
+        /// Its rings, `b0 + b1`.
+        rings: usize,
+        /// The limit.
+        limit: usize,
+    },
     /// Stage E failed.
     #[error("distance transform failed: {0}")]
     Edt(#[from] neusoga_edt::EdtError),
@@ -40,4 +62,13 @@ pub enum PipelineError {
     /// Stage S failed.
     #[error("symbol stage failed: {0}")]
     Symbol(#[from] neusoga_areaspline::SplineError),
+}
+
+/// The first lost feature as the reason, with how many more there are.
+fn lost_sentence(lost: &[crate::stages::LostFeature]) -> String {
+    match lost {
+        [] => "every part was smoothed away (try a smaller --radius or the default preset)".into(),
+        [one] => one.to_string(),
+        [first, rest @ ..] => format!("{first} (and {} more)", rest.len()),
+    }
 }

@@ -79,6 +79,10 @@ impl Overlap {
     }
 }
 
+/// The default [`PipelineOptions::max_rings`]: 50 000 rings (a 1024² mask of random noise
+/// has about 72 000, a scanned page of text a few thousand).
+pub const MAX_RINGS: usize = 50_000;
+
 /// Options of [`crate::Pipeline`]; see the [`crate::pipeline`] documentation for how they
 /// combine.
 #[derive(Debug, Clone, PartialEq)]
@@ -109,6 +113,11 @@ pub struct PipelineOptions {
     pub geometry: Option<GeometryOptions>,
     /// Compute the boundary curve and the metrics. Default: `true`.
     pub metrics: bool,
+    /// The most rings (components and holes of the observation) a run takes, ≥ 1; more is
+    /// [`PipelineError::TooManyRings`], found by stage T before the costly stages (random noise
+    /// has a ring every few pixels, and stages G and S cost about 0.2 ms per ring on one
+    /// core). Default: [`MAX_RINGS`].
+    pub max_rings: usize,
     /// Sample G at every pixel centre into [`crate::Abstraction::field`] (for `field.npy` and
     /// the stage panels); with `false` the field is a 0 × 0 array and the symbol stage costs
     /// only the Betti checks on `{G ≥ 1/2}`. Default: `true`.
@@ -133,6 +142,7 @@ impl PipelineOptions {
         betti_check: true,
         overlap: Overlap::Partition,
         geometry: None,
+        max_rings: MAX_RINGS,
         metrics: true,
         field: true,
     };
@@ -197,6 +207,12 @@ impl PipelineOptions {
         self
     }
 
+    /// Sets [`PipelineOptions::max_rings`].
+    pub fn with_max_rings(mut self, value: usize) -> Self {
+        self.max_rings = value;
+        self
+    }
+
     /// Sets [`PipelineOptions::field`].
     pub fn with_field(mut self, yes: bool) -> Self {
         self.field = yes;
@@ -246,6 +262,9 @@ impl PipelineOptions {
         }
         if !(self.radius_step > 0.0 && self.radius_step < 1.0) {
             return Err(bad("radius_step", self.radius_step, "a value in (0, 1)"));
+        }
+        if self.max_rings == 0 {
+            return Err(bad("max_rings", 0.0, "at least 1"));
         }
         Ok(())
     }
@@ -315,6 +334,7 @@ impl Parameters {
         if let Some(custom) = o.geometry {
             g = custom;
         }
+        g.max_rings = Some(g.max_rings.map_or(o.max_rings, |m| m.min(o.max_rings)));
         Parameters {
             preset: o.preset,
             max_error: e,

@@ -98,7 +98,7 @@ impl fmt::Display for LostFeature {
         match self {
             LostFeature::DroppedRing { hole, ring, reason } => {
                 let kind = if *hole { "hole" } else { "component" };
-                write!(f, "{kind} ring {ring} dropped by stage G: {reason:?}")
+                write!(f, "{kind} ring {ring} dropped by stage G: {reason}")
             }
             LostFeature::FilledHole {
                 hole,
@@ -222,7 +222,7 @@ impl Measured<'_> {
 
     /// The rings stage G dropped, the holes filled, the components lost, and a boundary
     /// pixel beyond the boundary check's reach.
-    fn lost(&self, betti_model: Betti) -> Vec<LostFeature> {
+    pub(crate) fn lost(&self, betti_model: Betti) -> Vec<LostFeature> {
         let mut lost = Vec::new();
         if let PartsGeometry::Separate(gs) = self.geometry {
             for g in gs {

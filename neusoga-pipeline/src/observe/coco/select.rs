@@ -306,6 +306,7 @@ fn observation(
         source: group.label.clone(),
         view: "coco".into(),
         input_points: points,
+        warnings: Vec::new(),
     }))
 }
 
