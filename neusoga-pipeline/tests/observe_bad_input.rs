@@ -86,6 +86,13 @@ fn corrupt_image() {
     let p = write(&dir, "bad.png", &png);
     let e = load_err(&p, &Default::default());
     assert!(matches!(e, ObserveError::Image { .. }), "{e}");
+    // a wrong checksum names the chunk, not the decoder's debug struct
+    let mut png = small_png();
+    png[29] ^= 0xff; // IHDR's CRC
+    let p = write(&dir, "crc.png", &png);
+    let e = load_err(&p, &Default::default()).to_string();
+    assert!(e.contains("CRC error") && e.contains("IHDR"), "{e}");
+    assert!(!e.contains('{') && !e.contains("critical"), "{e}");
     let p = write(&dir, "noise.png", b"this is not an image at all");
     let e = load_err(&p, &Default::default());
     assert!(matches!(e, ObserveError::Image { .. }), "{e}");

@@ -46,9 +46,29 @@ fn map_image_error(
         },
         other => ObserveError::Image {
             path: path.to_path_buf(),
-            message: one_line(&other.to_string()),
+            message: readable(&one_line(&other.to_string())),
         },
     }
+}
+
+/// A decoder's message without the debug structs some decoders print: the PNG decoder's
+/// `ChunkType { type: IHDR, critical: true, … }` becomes `IHDR`.
+fn readable(message: &str) -> String {
+    const CHUNK: &str = "ChunkType { type: ";
+    let mut out = String::with_capacity(message.len());
+    let mut rest = message;
+    while let Some(at) = rest.find(CHUNK) {
+        out.push_str(&rest[..at]);
+        let after = &rest[at + CHUNK.len()..];
+        let (Some(comma), Some(close)) = (after.find(','), after.find('}')) else {
+            out.push_str(&rest[at..]);
+            return out;
+        };
+        out.push_str(&after[..comma.min(close)]);
+        rest = &after[close + 1..];
+    }
+    out.push_str(rest);
+    out
 }
 
 /// Decodes an image file, refusing images larger than `opts.max_image_side` per side,
