@@ -117,6 +117,32 @@ pub enum PerceptError {
         /// What the model declares.
         found: String,
     },
+    /// A scene with more positive prompts than `SamOptions::max_prompts` (feature `sam`).
+    #[error("{prompts} prompts (cores) for SAM, more than max_prompts = {limit}: each costs one or two decoder runs")]
+    TooManyPrompts {
+        /// The scene's positive prompts.
+        prompts: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// A decoder run with more points than `SamOptions::max_points` (feature `sam`).
+    #[error("a SAM decoder run with {points} points (positives, negatives and the box), more than max_points = {limit}: the decoder's memory grows with their square")]
+    TooManyPoints {
+        /// The points the run needs.
+        points: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// An image too elongated for SAM: its shorter side scales to no pixel.
+    #[error("a {width}×{height} image is too elongated for SAM: its shorter side scales to 0 of the encoder's {input_size} px (at most {}:1)", 2 * input_size)]
+    ElongatedImage {
+        /// Image width, px.
+        width: usize,
+        /// Image height, px.
+        height: usize,
+        /// The encoder's input size `S`.
+        input_size: usize,
+    },
     /// ONNX Runtime reported an error (message of `ort::Error`).
     #[error("ONNX Runtime failed while {context}: {message}")]
     Onnx {

@@ -56,7 +56,7 @@ use crate::{
 mod cache;
 
 mod layout;
-use layout::{check_files, check_options, decoder_layout, encoder_layout};
+use layout::{check_files, check_options, check_shape, decoder_layout, encoder_layout};
 
 mod pixels;
 use pixels::postprocess;
@@ -176,8 +176,9 @@ fn needed_version() -> String {
 
 static ENVIRONMENT: Mutex<Option<Environment>> = Mutex::new(None);
 
-/// Loads ONNX Runtime from `path` (once per process) and returns the process's environment.
-fn environment(path: &Path) -> Result<Environment, PerceptError> {
+/// Loads ONNX Runtime from `path` (once per process) and returns the process's environment;
+/// its log lines go to stderr with `log`, else nowhere.
+fn environment(path: &Path, log: bool) -> Result<Environment, PerceptError> {
     let runtime_err = |message: String| PerceptError::Runtime {
         path: path.to_path_buf(),
         needed: needed_version(),
@@ -196,8 +197,15 @@ fn environment(path: &Path) -> Result<Environment, PerceptError> {
         return Ok(env.clone());
     }
     let builder = ort::init_from(path).map_err(|e| runtime_err(e.to_string()))?;
+    let logger: ort::logging::LoggerFunction =
+        std::sync::Arc::new(move |level, _category, _id, _location, message: &str| {
+            if log && level >= ort::logging::LogLevel::Warning {
+                eprintln!("onnxruntime {level:?}: {message}");
+            }
+        });
     let env = builder
         .with_name("neusoga-percept")
+        .with_logger(logger)
         .build()
         .map_err(|e| runtime_err(e.to_string()))?;
     *guard = Some(env.clone());
@@ -263,7 +271,7 @@ impl SamSegmenter {
             .clone()
             .or_else(|| std::env::var_os(ORT_DYLIB_ENV).map(PathBuf::from))
             .unwrap_or_default();
-        let env = environment(&runtime)?;
+        let env = environment(&runtime, options.runtime_log)?;
         let enc = load_session(&env, encoder, "encoder", options.threads)?;
         let dec = load_session(&env, decoder, "decoder", options.threads)?;
 
@@ -410,6 +418,13 @@ impl SamSegmenter {
             None => points.push(([0.5 / sx, 0.5 / sy], -1.0)),
         }
         let n = points.len();
+        if n > self.options.max_points {
+            return Err(PerceptError::TooManyPoints {
+                points: n,
+                limit: self.options.max_points,
+            });
+        }
+        check_shape(w, h, self.input_size)?;
         let mut coords = Array3::<f32>::zeros((1, n, 2));
         let mut labels = Array2::<f32>::zeros((1, n));
         for (i, (p, l)) in points.iter().enumerate() {
@@ -576,6 +591,40 @@ impl SamSegmenter {
 impl SamSegmenter {
     /// [`PromptMode::Objects`]: one claim (the decoder's logits) per object, grown from the
     /// cores; see the mode's documentation.
+    /// The limits a scene must keep before the encoder runs: [`SamOptions::max_prompts`],
+    /// the fewest points a decoder run of the mode needs within [`SamOptions::max_points`], an
+    /// image shape the decoder can take.
+    fn check_scene(&self, scene: &Scene<'_>) -> Result<(), PerceptError> {
+        let o = &self.options;
+        let prompts = scene.positive.len();
+        if prompts > o.max_prompts {
+            return Err(PerceptError::TooManyPrompts {
+                prompts,
+                limit: o.max_prompts,
+            });
+        }
+        let negatives = if o.use_negatives {
+            scene.negative.len()
+        } else {
+            0
+        };
+        // one core and the padding point, or every core (all cores at once)
+        let positives = if o.mode == PromptMode::AllCores {
+            prompts
+        } else {
+            1
+        };
+        let points = positives + negatives + 1;
+        if points > o.max_points {
+            return Err(PerceptError::TooManyPoints {
+                points,
+                limit: o.max_points,
+            });
+        }
+        let (rows, cols) = scene.size();
+        check_shape(cols, rows, self.input_size)
+    }
+
     fn objects(
         &mut self,
         scene: &Scene<'_>,
@@ -729,6 +778,7 @@ impl Segmenter for SamSegmenter {
         if scene.positive.is_empty() {
             return Ok(Segmentation::new(Vec::new(), "sam", scene.mask));
         }
+        self.check_scene(scene)?;
         let rendered;
         let image = match scene.image {
             Some(i) => i,

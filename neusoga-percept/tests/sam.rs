@@ -206,6 +206,74 @@ fn a_disc_prompted_at_its_centre_is_recovered() {
 }
 
 #[test]
+fn inputs_the_decoder_cannot_take_are_refused_before_onnx_runtime() {
+    let Some(mut sam) = sam() else { return };
+    let (e0, d0) = (sam.encoder_runs(), sam.decoder_runs());
+    // more cores than max_prompts
+    let mask = disc(64, 64, 32.0, 32.0, 20.0);
+    let cores: Vec<Prompt> = (0..5)
+        .map(|k| Prompt::new(24.0 + 4.0 * k as f64, 32.0, 2.0))
+        .collect();
+    sam.options_mut().max_prompts = 4;
+    let e = sam
+        .segment(&Scene::new(mask.view()).with_prompts(&cores, &[]))
+        .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            PerceptError::TooManyPrompts {
+                prompts: 5,
+                limit: 4
+            }
+        ),
+        "{e}"
+    );
+    // more points (a core, its voids and the padding point) than max_points
+    *sam.options_mut() = SamOptions::default().with_max_points(5);
+    let voids: Vec<Prompt> = (0..4)
+        .map(|k| Prompt::new(10.0 + k as f64, 5.0, 1.0))
+        .collect();
+    let scene = Scene::new(mask.view()).with_prompts(&cores[..1], &voids);
+    let e = sam.segment(&scene).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            PerceptError::TooManyPoints {
+                points: 6,
+                limit: 5
+            }
+        ),
+        "{e}"
+    );
+    assert!(e.to_string().contains("more than max_points = 5"), "{e}");
+    // an image whose shorter side scales to no pixel of the encoder's input
+    *sam.options_mut() = SamOptions::default();
+    let line = Array2::from_shape_fn((1, 4096), |(_, c)| (100..4000).contains(&c));
+    let core = [Prompt::new(2000.0, 0.5, 0.5)];
+    let e = sam
+        .segment(&Scene::new(line.view()).with_prompts(&core, &[]))
+        .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            PerceptError::ElongatedImage {
+                width: 4096,
+                height: 1,
+                input_size: 1024
+            }
+        ),
+        "{e}"
+    );
+    // none of them ran a model
+    assert_eq!((sam.encoder_runs(), sam.decoder_runs()), (e0, d0));
+    assert!(SamOptions::default().with_max_points(2).validate().is_err());
+    assert!(SamOptions::default()
+        .with_max_prompts(0)
+        .validate()
+        .is_err());
+}
+
+#[test]
 fn ten_cores_cost_one_encoder_run() {
     let Some(mut sam) = sam() else { return };
     let (h, w) = (200, 500);

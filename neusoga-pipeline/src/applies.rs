@@ -2,7 +2,10 @@
 //! (to other than its default) for an input or a setting it does not apply to, as a
 //! [`Warning::OptionIgnored`] each.
 
-use crate::cli::{CompositionKind, ObserveArgs, PipelineArgs, PresetKind, SegmenterKind};
+use crate::cli::{
+    CompositionKind, ObserveArgs, PipelineArgs, PresetKind, SegmenterKind, SAM_MAX_POINTS,
+    SAM_MAX_PROMPTS,
+};
 use crate::observe::Format;
 use crate::Warning;
 
@@ -138,6 +141,9 @@ fn pipeline_options_ignored(p: &PipelineArgs, out: &mut Vec<Warning>) {
             ("--sam-encoder", p.sam_encoder.is_some()),
             ("--sam-decoder", p.sam_decoder.is_some()),
             ("--sam-cache", p.sam_cache.is_some()),
+            ("--sam-max-prompts", p.sam_max_prompts != SAM_MAX_PROMPTS),
+            ("--sam-max-points", p.sam_max_points != SAM_MAX_POINTS),
+            ("--verbose", p.verbose),
         ];
         for (option, set) in sam {
             if set {

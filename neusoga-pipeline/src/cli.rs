@@ -114,6 +114,12 @@ pub struct ObserveArgs {
     pub limit: Option<usize>,
 }
 
+/// The default `--sam-max-prompts`: `SamOptions::DEFAULT.max_prompts` (the `sam` feature's).
+pub const SAM_MAX_PROMPTS: usize = 256;
+
+/// The default `--sam-max-points`: `SamOptions::DEFAULT.max_points` (the `sam` feature's).
+pub const SAM_MAX_POINTS: usize = 512;
+
 /// Options of the pipeline itself.
 #[derive(Debug, Clone, Args)]
 pub struct PipelineArgs {
@@ -130,6 +136,15 @@ pub struct PipelineArgs {
     /// files; the encoder runs once per image).
     #[arg(long, value_name = "DIR")]
     pub sam_cache: Option<PathBuf>,
+    /// SAM: the most cores that prompt the decoder (each costs one or two decoder runs).
+    #[arg(long, value_name = "N", default_value_t = SAM_MAX_PROMPTS)]
+    pub sam_max_prompts: usize,
+    /// SAM: the most points in one decoder run (its memory grows with their square).
+    #[arg(long, value_name = "N", default_value_t = SAM_MAX_POINTS)]
+    pub sam_max_points: usize,
+    /// Print ONNX Runtime's own log lines (SAM) on stderr.
+    #[arg(long)]
+    pub verbose: bool,
     /// Parameter preset.
     #[arg(long, value_enum, default_value_t = PresetKind::Default)]
     pub preset: PresetKind,
@@ -239,4 +254,14 @@ pub struct DemoArgs {
     /// Pipeline options.
     #[command(flatten)]
     pub pipeline: PipelineArgs,
+}
+
+#[cfg(all(test, feature = "sam"))]
+mod tests {
+    #[test]
+    fn sam_limits_default_to_the_segmenter_defaults() {
+        let d = neusoga_percept::SamOptions::DEFAULT;
+        assert_eq!(super::SAM_MAX_PROMPTS, d.max_prompts);
+        assert_eq!(super::SAM_MAX_POINTS, d.max_points);
+    }
 }

@@ -20,6 +20,7 @@ use crate::outdir::OutputDir;
 use crate::output::{OutputOptions, Report, RunFiles};
 use crate::pipeline::{short_number, Overlap, Pipeline, PipelineError, PipelineOptions, Preset};
 use neusoga_areaspline::Model;
+use neusoga_percept::PerceptError;
 
 /// A command failure, classified for the exit code.
 #[derive(Debug, thiserror::Error)]
@@ -177,6 +178,9 @@ fn sam_segmenter(a: &PipelineArgs) -> Result<Box<dyn neusoga_percept::Segmenter 
     };
     let options = SamOptions {
         cache: a.sam_cache.clone(),
+        max_prompts: a.sam_max_prompts,
+        max_points: a.sam_max_points,
+        runtime_log: a.verbose,
         ..SamOptions::default()
     };
     let s = SamSegmenter::from_files(&enc, &dec, options)
@@ -232,6 +236,11 @@ fn process(
                 | PipelineError::EmptyModel { .. }
                 | PipelineError::TooManyRings { .. }
                 | PipelineError::Geometry(neusoga_scalespace::GeomError::TooManyRings { .. })
+                | PipelineError::Segmentation(
+                    PerceptError::TooManyPrompts { .. }
+                    | PerceptError::TooManyPoints { .. }
+                    | PerceptError::ElongatedImage { .. },
+                )
                 | PipelineError::InvalidOption { .. } => CliError::BadInput(msg),
                 _ => CliError::Runtime(msg),
             }

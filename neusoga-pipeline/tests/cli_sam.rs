@@ -104,3 +104,48 @@ fn run_with_sam_writes_a_sam_model() {
         "{report}"
     );
 }
+
+/// A mask SAM's decoder cannot take (its shorter side scales to no pixel), and one with more
+/// cores than `--sam-max-prompts`: exit 2 with one line, no ONNX Runtime log on stderr.
+#[test]
+fn inputs_sam_cannot_take_are_one_line_and_exit_2() {
+    let Some([runtime, encoder, decoder]) = sam_files() else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let line = dir.path().join("line.png");
+    image::GrayImage::from_fn(8192, 2, |x, _| {
+        image::Luma([if (100..8000).contains(&x) { 255 } else { 0 }])
+    })
+    .save(&line)
+    .unwrap();
+    let dots = dir.path().join("dots.png");
+    image::GrayImage::from_fn(64, 64, |x, y| {
+        image::Luma([if x % 8 < 3 && y % 8 < 3 { 255 } else { 0 }])
+    })
+    .save(&dots)
+    .unwrap();
+    let cases = [
+        (&line, "100", "too elongated for SAM"),
+        (&dots, "10", "more than max_prompts = 10"),
+    ];
+    for (input, max_prompts, expected) in cases {
+        let o = Command::new(env!("CARGO_BIN_EXE_neusoga"))
+            .env("ORT_DYLIB_PATH", &runtime)
+            .arg("run")
+            .arg(input)
+            .args(["--segmenter", "sam", "--sam-max-prompts", max_prompts])
+            .arg("--sam-encoder")
+            .arg(&encoder)
+            .arg("--sam-decoder")
+            .arg(&decoder)
+            .arg("--out")
+            .arg(dir.path().join("out"))
+            .output()
+            .expect("run neusoga");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.contains(expected), "{err}");
+    }
+}

@@ -19,6 +19,38 @@ pub(super) fn check_options(options: &SamOptions) -> Result<(), PerceptError> {
             reason: "must be finite",
         });
     }
+    if options.max_prompts == 0 {
+        return Err(PerceptError::InvalidOption {
+            name: "SamOptions::max_prompts",
+            value: "0".into(),
+            reason: "must be at least 1",
+        });
+    }
+    if options.max_points < 3 {
+        return Err(PerceptError::InvalidOption {
+            name: "SamOptions::max_points",
+            value: options.max_points.to_string(),
+            reason: "must be at least 3 (a point and a box)",
+        });
+    }
+    Ok(())
+}
+
+/// A `width × height` image the decoder can take: its shorter side, scaled as the decoder
+/// scales it (`⌊side · S / longest + 1/2⌋`), at least one pixel.
+pub(super) fn check_shape(
+    width: usize,
+    height: usize,
+    input_size: usize,
+) -> Result<(), PerceptError> {
+    let (short, long) = (width.min(height), width.max(height));
+    if long > 0 && (short as f64 * input_size as f64 / long as f64 + 0.5).floor() < 1.0 {
+        return Err(PerceptError::ElongatedImage {
+            width,
+            height,
+            input_size,
+        });
+    }
     Ok(())
 }
 

@@ -50,6 +50,19 @@ pub struct SamOptions {
     /// corrupt or foreign entry ignored and rewritten); `None` keeps embeddings in memory for
     /// the last image only. Default: `None`.
     pub cache: Option<PathBuf>,
+    /// The most positive prompts (cores) a scene may have: each costs one or two decoder runs
+    /// (about 50 ms each on two CPU cores), so more is [`PerceptError::TooManyPrompts`], before
+    /// the encoder runs. At least 1. Default: 256.
+    pub max_prompts: usize,
+    /// The most points (positives, negatives and the box's two corners or the padding point)
+    /// one decoder run takes: its attention grows with their square (16 000 points ask for
+    /// tens of GB), so a run that needs more is [`PerceptError::TooManyPoints`], checked before
+    /// the encoder runs. At least 3. Default: 512.
+    pub max_points: usize,
+    /// Print ONNX Runtime's own log lines (warnings and above) on stderr; `false` drops them
+    /// (its errors still come back as [`PerceptError::Onnx`]). Read when the runtime is first
+    /// loaded in the process. Default: `false`.
+    pub runtime_log: bool,
 }
 
 impl SamOptions {
@@ -63,6 +76,9 @@ impl SamOptions {
         clip_to_mask: true,
         threads: 0,
         cache: None,
+        max_prompts: 256,
+        max_points: 512,
+        runtime_log: false,
     };
 
     /// Sets [`SamOptions::runtime`].
@@ -113,8 +129,26 @@ impl SamOptions {
         self
     }
 
+    /// Sets [`SamOptions::max_prompts`].
+    pub fn with_max_prompts(mut self, value: usize) -> Self {
+        self.max_prompts = value;
+        self
+    }
+
+    /// Sets [`SamOptions::max_points`].
+    pub fn with_max_points(mut self, value: usize) -> Self {
+        self.max_points = value;
+        self
+    }
+
+    /// Sets [`SamOptions::runtime_log`].
+    pub fn with_runtime_log(mut self, value: bool) -> Self {
+        self.runtime_log = value;
+        self
+    }
+
     /// Checks the options [`SamSegmenter::from_files`] refuses: `duplicate_iou` in (0, 1],
-    /// `mask_threshold` finite.
+    /// `mask_threshold` finite, `max_prompts` ≥ 1, `max_points` ≥ 3.
     pub fn validate(&self) -> Result<(), PerceptError> {
         check_options(self)
     }
