@@ -71,10 +71,13 @@ pub fn execute(cli: Cli) -> Result<(), CliError> {
 
 /// Observation options from the command line.
 pub fn observe_options(a: &ObserveArgs) -> Result<ObserveOptions, CliError> {
-    if a.resolution < 8 || a.resolution > 16384 {
+    // the canvas within the pixel budget: 8192² = MAX_PIXELS
+    let largest = (observe::MAX_PIXELS as f64).sqrt() as usize;
+    if a.resolution < 8 || a.resolution > largest {
         return Err(CliError::BadInput(format!(
-            "invalid --resolution {}: expected 8 to 16384",
-            a.resolution
+            "invalid --resolution {}: expected 8 to {largest} (a canvas of at most {} pixels)",
+            a.resolution,
+            observe::MAX_PIXELS
         )));
     }
     let views = View::parse(&a.view).map_err(|e| CliError::BadInput(one_line(e)))?;

@@ -127,7 +127,7 @@ pub use options::{
 
 pub use crate::stages::{
     boundary_curve, build_model, compose_raster, KernelChoice, KernelReason, LostFeature, Metrics,
-    PartsGeometry, RadiusOrigin, SearchSummary, TracedFallback, CURVE_TOLERANCE,
+    PartsGeometry, RadiusOrigin, SearchSummary, TracedFallback, CURVE_SAMPLES, CURVE_TOLERANCE,
 };
 
 use crate::observe::Observation;

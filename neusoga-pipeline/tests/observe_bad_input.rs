@@ -112,7 +112,7 @@ fn image_header_claims_enormous_dimensions() {
     let p = write(&dir, "wide.pgm", b"P5\n16000 16000\n255\n\x00");
     let e = load_err(&p, &Default::default());
     assert!(matches!(e, ObserveError::ImageTooLarge { .. }), "{e}");
-    assert!(e.to_string().contains("max_image_pixels"), "{e}");
+    assert!(e.to_string().contains("max_pixels"), "{e}");
     // A small real image with a small configured limit.
     let p = write(&dir, "small.png", &small_png());
     let opts = ObserveOptions {
@@ -611,4 +611,52 @@ fn invalid_options() {
     }
     assert!(observe::View::parse("xw").is_err());
     assert!(observe::View::parse("1,2").is_err());
+}
+
+/// One pixel budget for every input path (`ObserveOptions::max_pixels`): mask images, COCO
+/// canvases and 3-D canvases are refused by it before anything of their size is allocated.
+#[test]
+fn every_input_path_keeps_the_pixel_budget() {
+    let dir = tempfile::tempdir().unwrap();
+    let budget = |max_pixels: u64| ObserveOptions {
+        max_pixels,
+        ..Default::default()
+    };
+    // a COCO image entry of 3×2 pixels: within a budget of 6, not of 5
+    let coco = write(&dir, "tiny.json", tiny_coco("[1, 2, 3]").as_bytes());
+    let sel = ObserveOptions {
+        coco: CocoSelection::Annotation(11),
+        ..budget(6)
+    };
+    assert!(observe::load(&coco, &sel).is_ok());
+    let e = load_err(
+        &coco,
+        &ObserveOptions {
+            max_pixels: 5,
+            ..sel
+        },
+    );
+    assert!(e.to_string().contains("at most 5 pixels"), "{e}");
+    // a 3-D canvas of resolution²
+    let cloud = write(&dir, "c.xyz", b"0 0 0\n1 0 0\n0 1 0\n1 1 1\n");
+    let res = |r: usize, max_pixels: u64| ObserveOptions {
+        resolution: r,
+        ..budget(max_pixels)
+    };
+    assert!(observe::load(&cloud, &res(64, 4096)).is_ok());
+    // (an option's error, which names the option rather than the file)
+    let e = observe::load(&cloud, &res(65, 4096)).unwrap_err();
+    assert!(matches!(e, ObserveError::InvalidOption { .. }), "{e}");
+    assert!(
+        e.to_string().contains("more than the budget of 4096"),
+        "{e}"
+    );
+    assert!(res(65, 4096).validate().is_err());
+    // the default budget: 8192² canvases, not 8193²
+    assert_eq!(observe::MAX_PIXELS, 8192 * 8192);
+    assert!(res(8192, observe::MAX_PIXELS).validate().is_ok());
+    assert!(res(8193, observe::MAX_PIXELS).validate().is_err());
+    // a mask image
+    let e = load_err(&write(&dir, "m.png", &small_png()), &budget(10));
+    assert!(e.to_string().contains("max_pixels"), "{e}");
 }

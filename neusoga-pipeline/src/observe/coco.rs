@@ -167,8 +167,19 @@ impl CocoFile {
         })
     }
 
-    /// The mask of an annotation on its image's canvas (`path` names the file in errors).
+    /// The mask of an annotation on its image's canvas (`path` names the file in errors), a
+    /// canvas within the default pixel budget [`MAX_PIXELS`](super::MAX_PIXELS).
     pub fn mask(&self, path: &Path, ann: &CocoAnnotation) -> Result<Array2<bool>, ObserveError> {
+        self.mask_within(path, ann, super::MAX_PIXELS)
+    }
+
+    /// [`CocoFile::mask`] on a canvas of at most `max_pixels` pixels.
+    pub fn mask_within(
+        &self,
+        path: &Path,
+        ann: &CocoAnnotation,
+        max_pixels: u64,
+    ) -> Result<Array2<bool>, ObserveError> {
         let ctx = format!("annotations[{}].segmentation", ann.index);
         let img = self.image(ann.image_id).ok_or_else(|| {
             field_err(
@@ -181,11 +192,13 @@ impl CocoFile {
             )
         })?;
         let (h, w) = (img.height, img.width);
-        if h.checked_mul(w).is_none_or(|n| n > 1 << 28) {
+        if h.checked_mul(w).is_none_or(|n| n as u64 > max_pixels) {
             return Err(field_err(
                 path,
                 format!("images[id={}]", img.id),
-                format!("image size {w}x{h} is too large; expected at most 2^28 pixels"),
+                format!(
+                    "image size {w}x{h} is too large; expected at most {max_pixels} pixels (ObserveOptions::max_pixels)"
+                ),
             ));
         }
         let check_size = |size: [usize; 2]| {

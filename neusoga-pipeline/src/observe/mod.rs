@@ -381,6 +381,11 @@ impl Default for PointOptions {
     }
 }
 
+/// The default pixel budget of an observation, [`ObserveOptions::max_pixels`]: 64 Mi
+/// (67 108 864 = 8192²). A run of that size peaks at about 30 bytes per pixel, 2 GB
+/// (`docs/performance.md`).
+pub const MAX_PIXELS: u64 = 1 << 26;
+
 /// Options of [`load`]. Every field has a documented default ([`Default`]); build with it and
 /// the `with_*` builder methods. (No `DEFAULT` constant: the default `views` is a non-empty
 /// `Vec`, which a constant cannot hold.)
@@ -413,8 +418,10 @@ pub struct ObserveOptions {
     pub format: Option<Format>,
     /// Largest accepted image side in pixels (checked from the header). Default: 16384.
     pub max_image_side: u32,
-    /// Largest accepted image area in pixels. Default: 64 Mi (67 108 864).
-    pub max_image_pixels: u64,
+    /// The pixel budget of every observation: mask images (checked from the header), COCO
+    /// canvases (the image entry's width × height) and 3-D canvases (`resolution²`). Default:
+    /// [`MAX_PIXELS`].
+    pub max_pixels: u64,
     /// Largest decoder allocation in bytes ([`image::Limits::max_alloc`]). Default: 1 GiB
     /// (1 073 741 824).
     pub max_image_bytes: u64,
@@ -435,7 +442,7 @@ impl Default for ObserveOptions {
             image: None,
             format: None,
             max_image_side: 16384,
-            max_image_pixels: 64 << 20,
+            max_pixels: MAX_PIXELS,
             max_image_bytes: 1 << 30,
         }
     }
@@ -514,9 +521,9 @@ impl ObserveOptions {
         self
     }
 
-    /// Sets [`ObserveOptions::max_image_pixels`].
-    pub fn with_max_image_pixels(mut self, value: u64) -> Self {
-        self.max_image_pixels = value;
+    /// Sets [`ObserveOptions::max_pixels`].
+    pub fn with_max_pixels(mut self, value: u64) -> Self {
+        self.max_pixels = value;
         self
     }
 
@@ -526,11 +533,12 @@ impl ObserveOptions {
         self
     }
 
-    /// Checks the ranges the 3-D projection refuses: `resolution` in `1..=32768`, `margin`
-    /// in `[0, 0.5)`, and [`PointOptions::validate`] (the same errors as [`load`] of a point
-    /// cloud or mesh).
+    /// Checks the ranges the 3-D projection refuses: `resolution` in `1..=32768` with
+    /// `resolution²` within [`ObserveOptions::max_pixels`], `margin` in `[0, 0.5)`, and
+    /// [`PointOptions::validate`] (the same errors as [`load`] of a point cloud or mesh).
     pub fn validate(&self) -> Result<(), ObserveError> {
         project::check_canvas(self.resolution, self.margin)?;
+        project::check_canvas_pixels(self.resolution, self.max_pixels)?;
         self.points.validate()
     }
 }

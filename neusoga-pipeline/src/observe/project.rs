@@ -93,6 +93,21 @@ pub(crate) fn check_canvas(resolution: usize, margin: f64) -> Result<(), Observe
     Ok(())
 }
 
+/// A `resolution²` canvas within the pixel budget `max_pixels`
+/// ([`ObserveOptions::max_pixels`](super::ObserveOptions::max_pixels)).
+pub(crate) fn check_canvas_pixels(resolution: usize, max_pixels: u64) -> Result<(), ObserveError> {
+    let pixels = (resolution as u64).saturating_mul(resolution as u64);
+    if pixels > max_pixels {
+        return Err(ObserveError::InvalidOption {
+            option: "resolution".into(),
+            message: format!(
+                "a {resolution}² canvas has {pixels} pixels, more than the budget of {max_pixels} (ObserveOptions::max_pixels)"
+            ),
+        });
+    }
+    Ok(())
+}
+
 impl Projection {
     /// Sets up the projection of `points` (the mesh vertices or the cloud) for a view.
     pub fn new(
@@ -296,6 +311,7 @@ pub fn project_mesh(
     source: &str,
 ) -> Result<Observation, ObserveError> {
     let name = Path::new(source);
+    check_canvas_pixels(opts.resolution, opts.max_pixels)?;
     mesh.validate(name)?;
     if mesh.triangles.is_empty() {
         return Err(ObserveError::Degenerate {
@@ -615,6 +631,7 @@ pub fn project_points_with_radii(
     source: &str,
 ) -> Result<(Observation, SplatRadii), ObserveError> {
     let name = Path::new(source);
+    check_canvas_pixels(opts.resolution, opts.max_pixels)?;
     opts.points.validate()?;
     let input_points = points.len();
     let (kept, warning) = trimmed(points, opts.points.trim);

@@ -72,7 +72,7 @@ fn readable(message: &str) -> String {
 }
 
 /// Decodes an image file, refusing images larger than `opts.max_image_side` per side,
-/// `opts.max_image_pixels` in total, or needing more than `opts.max_image_bytes` of decoder
+/// `opts.max_pixels` in total, or needing more than `opts.max_image_bytes` of decoder
 /// memory. The header is checked before any pixel memory is allocated.
 pub fn decode_image(path: &Path, opts: &ObserveOptions) -> Result<DynamicImage, ObserveError> {
     let bytes = std::fs::read(path).map_err(|e| io_error(path, e))?;
@@ -133,13 +133,13 @@ pub fn decode_image_bytes(
             "max_image_side",
         ));
     }
-    if dims.0 * dims.1 > opts.max_image_pixels {
+    if dims.0 * dims.1 > opts.max_pixels {
         return Err(too_large(
             path,
             dims.0,
             dims.1,
-            format!("{} pixels", opts.max_image_pixels),
-            "max_image_pixels",
+            format!("{} pixels", opts.max_pixels),
+            "max_pixels",
         ));
     }
     if w == 0 || h == 0 {

@@ -20,16 +20,28 @@ use crate::PipelineError;
 /// of 0.25 px; the library default (`10⁻¹²`) costs about one more field evaluation per vertex.
 pub const CURVE_TOLERANCE: f64 = 1e-6;
 
+/// About the most field samples [`boundary_curve`] takes on a grid finer than the pixels
+/// (`k²·rows·cols`, the padding aside): 2^24 (128 MiB of f64), so the finer grid is used up to
+/// 1024² px at `k = 4` and 2048² at `k = 2`; canvases of 4096² px and more are traced at pixel
+/// spacing (8 bytes per pixel).
+pub const CURVE_SAMPLES: usize = 1 << 24;
+
 /// The boundary `G = 1/2` of a model as closed rings: the field is sampled every `1/k` px,
-/// `k = ⌈1 / clamp(R/2, 0.25, 1)⌉`, on a canvas grown by `⌈R + 2⌉` px on each side (so
-/// curves close even for shapes touching the image border), contoured by marching squares and
+/// `k = ⌈1 / clamp(R/2, 0.25, 1)⌉` but at most `⌊√(CURVE_SAMPLES / (rows·cols))⌋` and at least
+/// 1, on a canvas grown by `⌈R + 2⌉` px on each side (so curves close even for shapes touching
+/// the image border), contoured by marching squares and
 /// projected by Newton steps onto the exact curve ([`neusoga_areaspline::level_set_with`]) until
 /// `|G − 1/2| ≤` [`CURVE_TOLERANCE`]. The grid contains every pixel centre, so every component
 /// and hole of `{G ≥ 1/2}` sampled at the pixel centres (the model mask) gets its curve,
 /// however small.
 pub fn boundary_curve(model: &Model, rows: usize, cols: usize) -> Result<Rings, PipelineError> {
-    // Kernels narrower than 2 px make features smaller than a pixel: trace them on a finer grid.
-    let k = (1.0 / (model.kernel.radius() / 2.0).clamp(0.25, 1.0)).ceil();
+    // Kernels narrower than 2 px make features smaller than a pixel: trace them on a finer grid,
+    // of at most CURVE_SAMPLES samples unless that is coarser than the pixels.
+    let wanted = (1.0 / (model.kernel.radius() / 2.0).clamp(0.25, 1.0)).ceil();
+    let affordable = (CURVE_SAMPLES as f64 / (rows as f64 * cols as f64))
+        .sqrt()
+        .floor();
+    let k = wanted.min(affordable).max(1.0);
     let step = 1.0 / k;
     let pad = (model.kernel.radius() + 2.0).ceil();
     let n = |len: usize| ((len as f64 + 2.0 * pad) * k).ceil() as usize + 1;

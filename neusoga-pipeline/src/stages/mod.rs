@@ -23,7 +23,9 @@ use std::time::Instant;
 use ndarray::Array2;
 
 pub use geometry::PartsGeometry;
-pub use measure::{boundary_curve, compose_raster, LostFeature, Metrics, CURVE_TOLERANCE};
+pub use measure::{
+    boundary_curve, compose_raster, LostFeature, Metrics, CURVE_SAMPLES, CURVE_TOLERANCE,
+};
 pub use radius::{KernelChoice, KernelReason, RadiusOrigin, SearchSummary, TracedFallback};
 pub use synthesis::build_model;
 

@@ -41,7 +41,7 @@ pub(crate) fn load_coco(
     let groups = select(&file, path, &opts.coco)?;
     let mut out = Vec::with_capacity(groups.len());
     for group in groups {
-        if let Some(mut obs) = observation(&file, path, &group)? {
+        if let Some(mut obs) = observation(&file, path, &group, opts.max_pixels)? {
             if let Some(p) = &opts.image {
                 attach_image(&mut obs, &file, group.annotations[0], p, opts)?;
             }
@@ -264,19 +264,20 @@ fn category_groups<'f>(
 }
 
 /// The observation of a group: its annotations' masks united (or the largest), with the input
-/// points of their polygons (the boundary pixels when an RLE is among them); `None` for a
-/// group without annotations.
+/// points of their polygons (the boundary pixels when an RLE is among them), on a canvas of at
+/// most `max_pixels`; `None` for a group without annotations.
 fn observation(
     file: &CocoFile,
     path: &Path,
     group: &Group<'_>,
+    max_pixels: u64,
 ) -> Result<Option<Observation>, ObserveError> {
     let mut mask: Option<Array2<bool>> = None;
     let mut best = 0usize;
     let mut points = 0usize;
     let mut any_rle = false;
     for a in &group.annotations {
-        let m = file.mask(path, a)?;
+        let m = file.mask_within(path, a, max_pixels)?;
         let p = polygon_points(&a.segmentation);
         any_rle |= p.is_none();
         if group.largest {
