@@ -27,6 +27,8 @@ pub enum Command {
     Run(RunArgs),
     /// Evaluate a saved model.json on a grid of any size and write field.npy or field.png.
     Eval(EvalArgs),
+    /// Analyse a saved model.json: write analysis.json (exact invariants and symmetries).
+    Analyze(AnalyzeArgs),
     /// Run many inputs (and views) in parallel; writes one folder per observation,
     /// reports.jsonl and a summary table. Every job runs; exit status 0 when all succeed, 2
     /// when every failure is bad input, 1 otherwise.
@@ -194,6 +196,17 @@ pub struct RunArgs {
     /// Pipeline options.
     #[command(flatten)]
     pub pipeline: PipelineArgs,
+}
+
+/// `neusoga analyze`.
+#[derive(Debug, Clone, Args)]
+pub struct AnalyzeArgs {
+    /// A model.json written by `neusoga run`.
+    #[arg(value_name = "MODEL")]
+    pub model: PathBuf,
+    /// Output folder (created if needed); analysis.json goes into it.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
 }
 
 /// `neusoga eval`.

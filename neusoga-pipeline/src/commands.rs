@@ -9,8 +9,8 @@ use rayon::prelude::*;
 
 use crate::artifacts::{self, ArtifactError};
 use crate::cli::{
-    BatchArgs, Cli, Command, CompositionKind, DemoArgs, EvalArgs, ObserveArgs, PipelineArgs,
-    PresetKind, RunArgs, SegmenterKind,
+    AnalyzeArgs, BatchArgs, Cli, Command, CompositionKind, DemoArgs, EvalArgs, ObserveArgs,
+    PipelineArgs, PresetKind, RunArgs, SegmenterKind,
 };
 use crate::demo;
 use crate::observe::{
@@ -64,6 +64,7 @@ pub fn execute(cli: Cli) -> Result<(), CliError> {
     match cli.command {
         Command::Run(a) => run(&a),
         Command::Eval(a) => eval(&a),
+        Command::Analyze(a) => analyze(&a),
         Command::Batch(a) => batch(&a),
         Command::Demo(a) => demo_cmd(&a),
     }
@@ -382,18 +383,51 @@ fn scaled_size(width: usize, height: usize, scale: f64) -> Result<(usize, usize)
     Ok((w as usize, h as usize))
 }
 
-/// `neusoga eval`.
-pub fn eval(a: &EvalArgs) -> Result<(), CliError> {
-    let text = std::fs::read_to_string(&a.model).map_err(|e| {
+/// A model.json read and parsed, every failure one line of bad input.
+fn read_model(path: &Path) -> Result<Model, CliError> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
         let why = if e.kind() == std::io::ErrorKind::InvalidData {
             "not UTF-8 text; expected a model.json written by `neusoga run`".to_string()
         } else {
             one_line(e)
         };
-        CliError::BadInput(format!("cannot read {}: {why}", a.model.display()))
+        CliError::BadInput(format!("cannot read {}: {why}", path.display()))
     })?;
-    let model = Model::from_json(&text)
+    Model::from_json(&text)
+        .map_err(|e| CliError::BadInput(format!("{}: {}", path.display(), one_line(e))))
+}
+
+/// `neusoga analyze`: `analysis.json` of a model ([`crate::pipeline::analyze_model`]), the
+/// same as `neusoga run` writes for it.
+pub fn analyze(a: &AnalyzeArgs) -> Result<(), CliError> {
+    let model = read_model(&a.model)?;
+    if let Some(im) = model.image {
+        let pixels = im.width as f64 * im.height as f64;
+        if pixels > crate::observe::MAX_PIXELS as f64 {
+            return Err(CliError::BadInput(format!(
+                "{}: the model's image is {}x{} px, more than the {} px an analysis samples",
+                a.model.display(),
+                im.width,
+                im.height,
+                crate::observe::MAX_PIXELS
+            )));
+        }
+    }
+    let analysis = crate::pipeline::analyze_model(&model)
         .map_err(|e| CliError::BadInput(format!("{}: {}", a.model.display(), one_line(e))))?;
+    artifacts::create_dir_all(&a.out).map_err(|e| CliError::Runtime(e.to_string()))?;
+    let mut json = analysis.to_json();
+    json.push('\n');
+    let path = a.out.join("analysis.json");
+    artifacts::write_atomic(&path, json.as_bytes())
+        .map_err(|e| CliError::Runtime(e.to_string()))?;
+    println!("{}", path.display());
+    Ok(())
+}
+
+/// `neusoga eval`.
+pub fn eval(a: &EvalArgs) -> Result<(), CliError> {
+    let model = read_model(&a.model)?;
     if !(a.scale.is_finite() && a.scale > 0.0) {
         return Err(CliError::BadInput(format!(
             "invalid --scale {}: expected a finite value > 0",

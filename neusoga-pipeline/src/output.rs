@@ -331,6 +331,11 @@ impl RunFiles {
                 "topology.json".to_string(),
                 artifacts::to_json_bytes(&a.topology, "topology.json")?,
             ));
+            if let Some(analysis) = &a.analysis {
+                let mut json = analysis.to_json();
+                json.push('\n');
+                files.push(("analysis.json".to_string(), json.into_bytes()));
+            }
         }
         Ok(RunFiles { files, report })
     }

@@ -126,8 +126,9 @@ pub use options::{
 };
 
 pub use crate::stages::{
-    boundary_curve, build_model, compose_raster, KernelChoice, KernelReason, LostFeature, Metrics,
-    PartsGeometry, RadiusOrigin, SearchSummary, TracedFallback, CURVE_SAMPLES, CURVE_TOLERANCE,
+    analyze_model, boundary_curve, build_model, compose_raster, KernelChoice, KernelReason,
+    LostFeature, Metrics, PartsGeometry, RadiusOrigin, SearchSummary, TracedFallback,
+    CURVE_SAMPLES, CURVE_TOLERANCE,
 };
 
 use crate::observe::Observation;
@@ -335,6 +336,9 @@ impl Pipeline {
             });
         }
         let (boundary, metrics) = measure(options.metrics, &model, &measured, &mut timings)?;
+        let (analysis, analysis_ms) =
+            crate::stages::analysis::analysis(options.analysis, &model, &field, &boundary)?;
+        timings.analysis = analysis_ms;
         timings.total = ms(t_run);
         let Perception {
             segmentation,
@@ -367,6 +371,7 @@ impl Pipeline {
             kernel: kernel_choice,
             parameters: params,
             metrics,
+            analysis,
             timings,
         })
     }

@@ -307,6 +307,7 @@ fn run_writes_every_file_and_eval_reproduces_the_field() {
         names,
         [
             ".neusoga-output",
+            "analysis.json",
             "edt.npy",
             "field.npy",
             "model.json",

@@ -102,7 +102,7 @@ pub fn analyze(model: &Model, opts: &AnalysisOptions) -> Result<Analysis, Reason
     let grid = analysis_grid(&splines, opts.max_samples);
     let raster = field.sample(&grid)?;
     let boundary = level_set(&field, &raster, &grid, model.level)?;
-    analyze_sampled(model, raster, &grid, &boundary, opts)
+    analyze_sampled(model, &raster, &grid, &boundary, opts)
 }
 
 /// [`analyze`] with the raster of `G` and its boundary already at hand (the pipeline's
@@ -111,7 +111,7 @@ pub fn analyze(model: &Model, opts: &AnalysisOptions) -> Result<Analysis, Reason
 /// oriented rings of `{G = level}`.
 pub fn analyze_sampled(
     model: &Model,
-    mut raster: Array2<f64>,
+    raster: &Array2<f64>,
     grid: &Grid,
     boundary: &Rings,
     opts: &AnalysisOptions,
@@ -125,11 +125,13 @@ pub fn analyze_sampled(
         (region_moments(boundary)?, false)
     };
     let invariants = Invariants::new(moments, exact, boundary);
-    if !sum {
-        relative_to_background(&mut raster);
-    }
     let c = moments.origin();
-    let symmetry = symmetry(&raster, grid, c, invariants.perimeter, &opts.symmetry)?;
+    let symmetry = if sum {
+        symmetry(raster, grid, c, invariants.perimeter, &opts.symmetry)?
+    } else {
+        let relative = relative_to_background(raster);
+        symmetry(&relative, grid, c, invariants.perimeter, &opts.symmetry)?
+    };
     Ok(Analysis {
         invariants,
         symmetry,
@@ -221,10 +223,12 @@ fn region_moments(boundary: &[Vec<Point2<f64>>]) -> Result<Moments, ReasonError>
 /// A union field does not vanish far from its parts (the smooth maximum and the R-function
 /// of two zeros are positive): rescale it so that its value at the raster's corner, far
 /// from every part, is 0 and 1 stays 1, clamped to `[0, 1]`.
-fn relative_to_background(raster: &mut Array2<f64>) {
-    let b = raster[[0, 0]];
+fn relative_to_background(raster: &Array2<f64>) -> Array2<f64> {
+    let b = raster.first().copied().unwrap_or(0.0);
     if b != 0.0 && b < 1.0 {
-        raster.mapv_inplace(|g| ((g - b) / (1.0 - b)).clamp(0.0, 1.0));
+        raster.mapv(|g| ((g - b) / (1.0 - b)).clamp(0.0, 1.0))
+    } else {
+        raster.clone()
     }
 }
 

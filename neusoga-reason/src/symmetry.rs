@@ -35,8 +35,8 @@ use std::f64::consts::{PI, TAU};
 
 use crate::ReasonError;
 
-/// Options of [`symmetry`]. Defaults: tolerance 1 px, orders up to 32, 1024 directions, at most
-/// 256 rings of samples. Build with [`Default`] (also [`SymmetryOptions::DEFAULT`]) and the
+/// Options of [`symmetry`]. Defaults: tolerance 1 px, orders up to 32, 512 directions, at most
+/// 192 rings of samples. Build with [`Default`] (also [`SymmetryOptions::DEFAULT`]) and the
 /// `with_*` methods.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SymmetryOptions {
@@ -45,10 +45,11 @@ pub struct SymmetryOptions {
     pub tolerance: f64,
     /// The highest rotation order tested. Default: 32.
     pub max_order: usize,
-    /// Directions of the polar grid. Default: 1024 (0.35° apart).
+    /// Directions of the polar grid. Default: 512 (0.7° apart; the axes are refined between
+    /// them).
     pub angles: usize,
-    /// The most rings of samples of the polar grid (they are at most 1 px apart below this).
-    /// Default: 256.
+    /// The most rings of samples of the polar grid (they are one raster step apart below
+    /// this). Default: 192.
     pub max_radii: usize,
 }
 
@@ -57,8 +58,8 @@ impl SymmetryOptions {
     pub const DEFAULT: Self = Self {
         tolerance: 1.0,
         max_order: 32,
-        angles: 1024,
-        max_radii: 256,
+        angles: 512,
+        max_radii: 192,
     };
 
     /// Sets [`SymmetryOptions::tolerance`].
@@ -398,7 +399,8 @@ impl Judge<'_> {
     }
 
     /// The reflection parameter `s` (axis at `s·Δφ/2`) of least L1 distance among the
-    /// strongest peaks of the L2 overlap, refined by golden-section search.
+    /// strongest peaks of the L2 overlap, refined by golden-section search; `None` when even
+    /// that peak is more than twice the tolerance away (no refinement can make it pass).
     fn best_axis(&self) -> Option<f64> {
         const CANDIDATES: usize = 3;
         let overlap = self.polar.reflection_overlaps();
@@ -410,12 +412,13 @@ impl Judge<'_> {
             })
             .collect();
         peaks.sort_by(|&a, &b| overlap[b].total_cmp(&overlap[a]));
-        peaks
+        let stop = 2.0 * self.tolerance * self.perimeter;
+        let (s, d) = peaks
             .into_iter()
             .take(CANDIDATES)
-            .map(|s| self.refine(s as f64))
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .map(|(s, _)| s)
+            .map(|s| (s as f64, self.polar.distance(-1.0, s as f64, stop)))
+            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        (d <= stop).then(|| self.refine(s).0)
     }
 
     /// Golden-section search of the reflection distance on `[s − 1, s + 1]`.
@@ -426,7 +429,7 @@ impl Judge<'_> {
         let mut x1 = hi - g * (hi - lo);
         let mut x2 = lo + g * (hi - lo);
         let (mut f1, mut f2) = (f(x1), f(x2));
-        for _ in 0..12 {
+        for _ in 0..11 {
             if f1 <= f2 {
                 hi = x2;
                 x2 = x1;

@@ -28,6 +28,8 @@ pub struct Timings {
     pub level_set: f64,
     /// Metrics.
     pub metrics: f64,
+    /// The analysis (invariants and symmetries).
+    pub analysis: f64,
     /// Wall time of the whole run. Stages may overlap: with a segmenter that keeps the mask
     /// ([`neusoga_percept::Segmenter::keeps_mask`], e.g. the identity) the geometry of the mask runs concurrently
     /// with the EDT and the topology, and the first synthesis (counted in `symbol`) with the
@@ -80,6 +82,9 @@ pub struct Abstraction {
     pub parameters: Parameters,
     /// Metrics (`None` when disabled).
     pub metrics: Option<Metrics>,
+    /// The model's invariants and symmetries (`None` when [`crate::PipelineOptions::analysis`]
+    /// is off).
+    pub analysis: Option<neusoga_reason::Analysis>,
     /// Per-stage timings.
     pub timings: Timings,
     /// The segmenter's name.

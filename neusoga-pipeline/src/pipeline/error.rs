@@ -62,6 +62,9 @@ pub enum PipelineError {
     /// Stage S failed.
     #[error("symbol stage failed: {0}")]
     Symbol(#[from] neusoga_areaspline::SplineError),
+    /// The analysis of the model failed.
+    #[error("analysis: {0}")]
+    Analysis(#[from] neusoga_reason::ReasonError),
 }
 
 /// The first lost feature as the reason, with how many more there are.

@@ -113,6 +113,9 @@ pub struct PipelineOptions {
     pub geometry: Option<GeometryOptions>,
     /// Compute the boundary curve and the metrics. Default: `true`.
     pub metrics: bool,
+    /// Analyse the model ([`crate::Abstraction::analysis`]: invariants and symmetries, for
+    /// `analysis.json`). Default: `true`.
+    pub analysis: bool,
     /// The most rings (components and holes of the observation) a run takes, ≥ 1; more is
     /// [`PipelineError::TooManyRings`], found by stage T before the costly stages (random noise
     /// has a ring every few pixels, and stages G and S cost about 0.2 ms per ring on one
@@ -144,6 +147,7 @@ impl PipelineOptions {
         geometry: None,
         max_rings: MAX_RINGS,
         metrics: true,
+        analysis: true,
         field: true,
     };
 
@@ -192,6 +196,12 @@ impl PipelineOptions {
     /// Sets [`PipelineOptions::overlap`].
     pub fn with_overlap(mut self, overlap: Overlap) -> Self {
         self.overlap = overlap;
+        self
+    }
+
+    /// Sets [`PipelineOptions::analysis`].
+    pub fn with_analysis(mut self, yes: bool) -> Self {
+        self.analysis = yes;
         self
     }
 

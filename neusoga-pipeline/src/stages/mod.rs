@@ -6,10 +6,12 @@
 //! * [`synthesis`]: stage S (the area splines at a radius, `{G ≥ 1/2}`, the check's verdict);
 //! * [`symbol`]: stage S as a whole (the radius search, then the traced fallback);
 //! * [`radius`]: the Betti check's search over the kernel radius and the kernel's reason;
-//! * [`measure`]: the boundary curve `F = 0` and the metrics.
+//! * [`measure`]: the boundary curve `F = 0` and the metrics;
+//! * [`analysis`]: the model's invariants and symmetries (`neusoga-reason`).
 //!
 //! Which stages run beside which is [`crate::schedule`]'s business, not theirs.
 
+pub(crate) mod analysis;
 pub(crate) mod geometry;
 pub(crate) mod measure;
 pub(crate) mod perception;
@@ -22,6 +24,7 @@ use std::time::Instant;
 
 use ndarray::Array2;
 
+pub use analysis::analyze_model;
 pub use geometry::PartsGeometry;
 pub use measure::{
     boundary_curve, compose_raster, LostFeature, Metrics, CURVE_SAMPLES, CURVE_TOLERANCE,
