@@ -1,5 +1,5 @@
 //! Pipeline benchmarks: a 1024² mask to a model (no artifacts, no metrics, no field raster:
-//! `PipelineOptions { metrics: false, field: false }`), for a filled blob
+//! `PipelineOptions { metrics: false, field: false, analysis: false }`), for a filled blob
 //! and for thin strokes, plus a per-stage breakdown (medians of the pipeline's own timings,
 //! printed before the criterion runs).
 //!
@@ -14,6 +14,7 @@ fn options() -> PipelineOptions {
     PipelineOptions {
         metrics: false,
         field: false,
+        analysis: false,
         ..PipelineOptions::default()
     }
 }

@@ -6,7 +6,7 @@
 //! say little about their ratio. This probe interleaves finely: in every round and for every
 //! mask it times `K` runs of `potrace -s` on the mask's PBM (process start, reading and the
 //! SVG written included, as a user runs it), then `K` runs of [`Pipeline::run`] with the
-//! criterion benchmark's options (`PipelineOptions { metrics: false, field: false }`; the
+//! criterion benchmark's options (`PipelineOptions { metrics: false, field: false, analysis: false }`; the
 //! previous [`neusoga_pipeline::Abstraction`] is dropped inside the timing), then `K` potrace
 //! runs again, and takes the ratio of the pipeline's median to the mean of the two potrace
 //! medians around it. The result per mask is the median of the per-round ratios, with their
@@ -207,6 +207,7 @@ fn main() {
     let mut p = Pipeline::new(PipelineOptions {
         metrics: false,
         field: false,
+        analysis: false,
         ..PipelineOptions::default()
     });
     let mut cases = Vec::new();

@@ -1,7 +1,7 @@
 //! The analysis of a model: its invariants and symmetries, and `analysis.json`.
 
 use crate::invariants::Invariants;
-use crate::symmetry::{symmetry, Symmetry, SymmetryOptions};
+use crate::symmetry::{symmetry, FieldSamples, Symmetry, SymmetryOptions};
 use crate::{Moments, ReasonError};
 use nalgebra::Point2;
 use ndarray::Array2;
@@ -126,16 +126,57 @@ pub fn analyze_sampled(
     };
     let invariants = Invariants::new(moments, exact, boundary);
     let c = moments.origin();
-    let symmetry = if sum {
-        symmetry(raster, grid, c, invariants.perimeter, &opts.symmetry)?
+    let relative;
+    let raster = if sum {
+        raster
     } else {
-        let relative = relative_to_background(raster);
-        symmetry(&relative, grid, c, invariants.perimeter, &opts.symmetry)?
+        relative = relative_to_background(raster);
+        &relative
     };
+    let input = FieldSamples {
+        raster,
+        grid,
+        centroid: c,
+        area: invariants.area,
+        perimeter: invariants.perimeter,
+        band: edge_band(model, c, grid),
+    };
+    let symmetry = symmetry(&input, &opts.symmetry)?;
     Ok(Analysis {
         invariants,
         symmetry,
     })
+}
+
+/// The radii about `c` within which the model's edges, grown by the kernel's reach (√2·R,
+/// its support's corner) and two raster steps (the bilinear samples), lie: inside and
+/// outside that annulus `G` is constant.
+fn edge_band(model: &Model, c: Point2<f64>, grid: &Grid) -> [f64; 2] {
+    let reach = std::f64::consts::SQRT_2 * model.kernel.radius() + 2.0 * grid.dx.max(grid.dy);
+    let (mut near, mut far) = (f64::INFINITY, 0.0f64);
+    for ring in model.parts.iter().flat_map(|p| &p.rings) {
+        for (i, &a) in ring.iter().enumerate() {
+            let b = ring[(i + 1) % ring.len()];
+            far = far.max((a - c).norm());
+            near = near.min(segment_distance(c, a, b));
+        }
+    }
+    if far == 0.0 {
+        return [0.0, f64::INFINITY];
+    }
+    [(near - reach).max(0.0), far + reach]
+}
+
+/// The distance from `p` to the segment `a b`.
+fn segment_distance(p: Point2<f64>, a: Point2<f64>, b: Point2<f64>) -> f64 {
+    let e = b - a;
+    let len2 = e.norm_squared();
+    let t = if len2 > 0.0 {
+        ((p - a).dot(&e) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p - (a + e * t)).norm()
 }
 
 /// Parts present and every vertex finite.

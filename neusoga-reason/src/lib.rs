@@ -27,7 +27,7 @@ pub use analysis::{analyze, analyze_sampled, Analysis, AnalysisOptions, ANALYSIS
 pub use error::ReasonError;
 pub use invariants::{Betti, CentralMoments, Invariants, PrincipalAxis};
 pub use moments::{kernel_moments, Moments, MAX_ORDER};
-pub use symmetry::{Reflection, Rotation, Symmetry, SymmetryOptions};
+pub use symmetry::{FieldSamples, Reflection, Rotation, Symmetry, SymmetryOptions};
 
 /// An angle in radians as degrees in `[0, 180)` (a direction of a line).
 pub(crate) fn angle_deg(t: f64) -> f64 {

@@ -18,7 +18,8 @@
 //!
 //! The rotation order is the largest `n ≤ max_order` whose rotations by `k·360°/n` all pass
 //! (`k = 1 … n/2`: a near-circle of order 11 passes the rotation by 30° within 1 px, not
-//! the one by 60°); a
+//! the one by 60°; orders whose squared difference, from the rings' spectra, already exceeds
+//! twice the limit are not scored: `|G − G∘T| ≤ 1`, so it bounds the L1 distance); a
 //! rotation by `360° / (max_order + ½)` passing means a continuous symmetry (a disc, an
 //! annulus): reported as `continuous` with no order and no list of axes. Mirror axes: the
 //! angles `θ` where the L2 correlation `Σ P(φ) P(2θ − φ)` peaks (all at once by FFT) are
@@ -157,17 +158,18 @@ struct Polar {
     angles: usize,
     /// The rows that are not constant, outermost first (where the differences are).
     active: Vec<usize>,
-    /// `Σ w_i P_ij ≈ ∫G`.
+    /// `∫G`, the scores' normalisation.
     mass: f64,
 }
 
 impl Polar {
-    fn new(raster: &Array2<f64>, grid: &Grid, c: Point2<f64>, opts: &SymmetryOptions) -> Polar {
+    fn new(input: &FieldSamples<'_>, opts: &SymmetryOptions) -> Polar {
+        let (raster, grid, c) = (input.raster, input.grid, input.centroid);
         let (gx1, gy1) = (
             grid.x0 + grid.dx * (grid.cols - 1) as f64,
             grid.y0 + grid.dy * (grid.rows - 1) as f64,
         );
-        let r_max = [
+        let corner = [
             (grid.x0, grid.y0),
             (gx1, grid.y0),
             (grid.x0, gy1),
@@ -176,24 +178,31 @@ impl Polar {
         .iter()
         .map(|&(x, y)| (x - c.x).hypot(y - c.y))
         .fold(0.0, f64::max);
+        let r_in = input.band[0].clamp(0.0, corner);
+        let r_out = input.band[1].clamp(r_in, corner);
         let step = grid.dx.min(grid.dy);
-        let radii = ((r_max / step).ceil() as usize).clamp(8, opts.max_radii);
-        let dr = r_max / radii as f64;
+        let radii = (((r_out - r_in) / step).ceil() as usize).clamp(8, opts.max_radii);
+        let dr = (r_out - r_in) / radii as f64;
         let angles = opts.angles;
         let dphi = TAU / angles as f64;
         let dirs: Vec<(f64, f64)> = (0..angles).map(|j| (j as f64 * dphi).sin_cos()).collect();
+        let radius = |i: usize| r_in + (i as f64 + 0.5) * dr;
+        let w: Vec<f64> = (0..radii).map(|i| radius(i) * dr * dphi).collect();
         let mut p = vec![0.0; radii * angles];
-        let mut w = vec![0.0; radii];
-        let mut mass = 0.0;
-        for i in 0..radii {
-            let r = (i as f64 + 0.5) * dr;
-            w[i] = r * dr * dphi;
-            let row = &mut p[i * angles..(i + 1) * angles];
+        // the samples are scattered over the raster (cache misses): one ring per task
+        let fill = |(i, row): (usize, &mut [f64])| {
+            let r = radius(i);
             for (v, &(s, co)) in row.iter_mut().zip(&dirs) {
                 *v = bilinear(raster, grid, c.x + r * co, c.y + r * s);
             }
-            mass += w[i] * row.iter().sum::<f64>();
+        };
+        #[cfg(feature = "parallel")]
+        {
+            use rayon::prelude::*;
+            p.par_chunks_mut(angles).enumerate().for_each(fill);
         }
+        #[cfg(not(feature = "parallel"))]
+        p.chunks_mut(angles).enumerate().for_each(fill);
         let active = (0..radii)
             .rev()
             .filter(|&i| {
@@ -206,7 +215,7 @@ impl Polar {
             w,
             angles,
             active,
-            mass,
+            mass: input.area,
         }
     }
 
@@ -229,8 +238,7 @@ impl Polar {
                 (k, (k + 1) % n, f)
             })
             .collect();
-        let mut d = 0.0;
-        for &i in &self.active {
+        let row_distance = |i: usize| {
             let row = self.row(i);
             let sum: f64 = row
                 .iter()
@@ -240,12 +248,62 @@ impl Polar {
                     (v - u).abs()
                 })
                 .sum();
-            d += self.w[i] * sum;
+            self.w[i] * sum
+        };
+        #[cfg(feature = "parallel")]
+        if stop == f64::INFINITY {
+            // every ring's sum on its own, added in order: the same bits on any thread count
+            use rayon::prelude::*;
+            let rows: Vec<f64> = self.active.par_iter().map(|&i| row_distance(i)).collect();
+            return rows.iter().sum();
+        }
+        let mut d = 0.0;
+        for &i in &self.active {
+            d += row_distance(i);
             if d > stop {
                 break;
             }
         }
         d
+    }
+
+    /// `S_m = Σ_i w_i |P̂_im|² / N` for the signed frequencies `m` of `0..N` (`m > N/2` read
+    /// as `m − N`): by Parseval, rotating by `α` moves `Σ_m S_m · 4 sin²(mα/2)` of squared
+    /// difference ([`Polar::rotation_l2`]).
+    fn spectrum(&self) -> Vec<f64> {
+        let n = self.angles;
+        let fwd = FftPlanner::<f64>::new().plan_fft_forward(n);
+        let mut acc = vec![0.0; n];
+        let mut buf = vec![Complex64::new(0.0, 0.0); n];
+        for &i in &self.active {
+            for (b, &v) in buf.iter_mut().zip(self.row(i)) {
+                *b = Complex64::new(v, 0.0);
+            }
+            fwd.process(&mut buf);
+            for (a, b) in acc.iter_mut().zip(&buf) {
+                *a += self.w[i] * b.norm_sqr() / n as f64;
+            }
+        }
+        acc
+    }
+
+    /// `Σ_i w_i Σ_j (P_ij − P_i(φ_j + α))²` with band-limited interpolation, from the
+    /// spectrum. Since `|G − G∘T| ≤ 1`, this is at most the L1 distance (up to the
+    /// interpolation): a rotation whose L2 figure is well above the limit cannot pass.
+    fn rotation_l2(spectrum: &[f64], alpha: f64) -> f64 {
+        let n = spectrum.len();
+        spectrum
+            .iter()
+            .enumerate()
+            .map(|(m, &s)| {
+                let f = if m > n / 2 {
+                    m as f64 - n as f64
+                } else {
+                    m as f64
+                };
+                s * 4.0 * (0.5 * f * alpha).sin().powi(2)
+            })
+            .sum()
     }
 
     /// `Σ_i w_i Σ_j P_ij P_i,(s − j)` for every integer `s`: the L2 overlap of `G` with its
@@ -278,7 +336,8 @@ fn bilinear(raster: &Array2<f64>, grid: &Grid, x: f64, y: f64) -> f64 {
     if !(u >= 0.0 && v >= 0.0) {
         return 0.0;
     }
-    let (c, r) = (u.floor() as usize, v.floor() as usize);
+    // u, v ≥ 0: truncation is the floor (without a libm call)
+    let (c, r) = (u as usize, v as usize);
     if c + 1 >= grid.cols || r + 1 >= grid.rows {
         return 0.0;
     }
@@ -288,23 +347,35 @@ fn bilinear(raster: &Array2<f64>, grid: &Grid, x: f64, y: f64) -> f64 {
     top + fv * (bot - top)
 }
 
-/// The symmetries of `G` from its raster on `grid` (which must hold the whole support), its
-/// centroid and the length of its boundary (module docs).
-pub fn symmetry(
-    raster: &Array2<f64>,
-    grid: &Grid,
-    centroid: Point2<f64>,
-    perimeter: f64,
-    opts: &SymmetryOptions,
-) -> Result<Symmetry, ReasonError> {
+/// What [`symmetry`] works on: `G` sampled, and what is known of it.
+#[derive(Debug, Clone, Copy)]
+pub struct FieldSamples<'a> {
+    /// `G` sampled on `grid` (`[row, col]`); outside the grid `G` is taken as 0.
+    pub raster: &'a Array2<f64>,
+    /// The raster's grid.
+    pub grid: &'a Grid,
+    /// The centroid of `G`: the centre of every symmetry.
+    pub centroid: Point2<f64>,
+    /// `∫G`, the scores' normalisation.
+    pub area: f64,
+    /// The length of the boundary `{G = level}`, the displacements' normalisation.
+    pub perimeter: f64,
+    /// Radii `[inner, outer]` about the centroid beyond which every circle has a constant `G`
+    /// (no edge within the kernel's reach); `[0, f64::INFINITY]` when not known. Only the
+    /// annulus between them is resampled.
+    pub band: [f64; 2],
+}
+
+/// The symmetries of `G` from its samples (module docs).
+pub fn symmetry(input: &FieldSamples<'_>, opts: &SymmetryOptions) -> Result<Symmetry, ReasonError> {
     opts.validate()?;
-    let polar = Polar::new(raster, grid, centroid, opts);
+    let polar = Polar::new(input, opts);
     let judge = Judge {
         polar: &polar,
-        perimeter: perimeter.max(f64::MIN_POSITIVE),
+        perimeter: input.perimeter.max(f64::MIN_POSITIVE),
         tolerance: opts.tolerance,
     };
-    let center = [centroid.x, centroid.y];
+    let center = [input.centroid.x, input.centroid.y];
     let rotation = judge.rotation(opts.max_order, center);
     if rotation.continuous {
         return Ok(Symmetry {
@@ -351,7 +422,15 @@ impl Judge<'_> {
                 continuous: true,
             };
         }
+        let spectrum = self.polar.spectrum();
+        // the L2 screen: twice the limit leaves room for the interpolations' difference
+        let hopeless = |alpha: f64| {
+            Polar::rotation_l2(&spectrum, alpha) > 2.0 * self.tolerance * self.perimeter
+        };
         for n in (2..=max_order).rev() {
+            if hopeless(TAU / n as f64) {
+                continue;
+            }
             let (score, displacement, pass) = self.judge(1.0, TAU / n as f64 * per_radian);
             // order n means every rotation by k·360°/n: a near-circle of order n − 1 passes
             // k = 1 of order n (a 1° slip), not k = 2 or n/2
@@ -429,7 +508,7 @@ impl Judge<'_> {
         let mut x1 = hi - g * (hi - lo);
         let mut x2 = lo + g * (hi - lo);
         let (mut f1, mut f2) = (f(x1), f(x2));
-        for _ in 0..11 {
+        for _ in 0..9 {
             if f1 <= f2 {
                 hi = x2;
                 x2 = x1;
