@@ -16,6 +16,15 @@ fn analyze_reproduces_the_runs_analysis_json() {
     let v: serde_json::Value = serde_json::from_str(&written).unwrap();
     assert_eq!(v["format"], "neusoga-analysis/1");
     assert_eq!(v["invariants"]["betti"]["b1"], 15, "the bicycle's holes");
+    // the congruent gaps between the spokes: one motif of holes
+    let gaps = v["motifs"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|m| m["holes"] == true)
+        .map(|m| m["members"].as_array().unwrap().len())
+        .max();
+    assert!(gaps >= Some(7), "{}", v["motifs"]);
     let out = tmp.path().join("again");
     let model = dir.join("model.json");
     let o = neusoga(&[

@@ -1,6 +1,8 @@
 //! The analysis of a model: its invariants and symmetries, and `analysis.json`.
 
+use crate::graph::{structure_graph, Graph};
 use crate::invariants::Invariants;
+use crate::motifs::{motifs, Motif, MotifOptions};
 use crate::symmetry::{symmetry, FieldSamples, Symmetry, SymmetryOptions};
 use crate::{Moments, ReasonError};
 use nalgebra::Point2;
@@ -12,7 +14,7 @@ use serde::Serialize;
 pub const ANALYSIS_FORMAT: &str = "neusoga-analysis/1";
 
 /// Options of [`analyze`]. Defaults: at most 2²² samples of `G` for the boundary and the
-/// symmetries, [`SymmetryOptions::DEFAULT`]. Build with [`Default`] (also
+/// symmetries, [`SymmetryOptions::DEFAULT`], [`MotifOptions::DEFAULT`]. Build with [`Default`] (also
 /// [`AnalysisOptions::DEFAULT`]) and the `with_*` methods.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AnalysisOptions {
@@ -22,6 +24,8 @@ pub struct AnalysisOptions {
     pub max_samples: usize,
     /// The symmetry search.
     pub symmetry: SymmetryOptions,
+    /// The motif search.
+    pub motifs: MotifOptions,
 }
 
 impl AnalysisOptions {
@@ -29,6 +33,7 @@ impl AnalysisOptions {
     pub const DEFAULT: Self = Self {
         max_samples: 1 << 22,
         symmetry: SymmetryOptions::DEFAULT,
+        motifs: MotifOptions::DEFAULT,
     };
 
     /// Sets [`AnalysisOptions::symmetry`].
@@ -57,11 +62,15 @@ pub struct Analysis {
     pub invariants: Invariants,
     /// Its mirror axes and rotation.
     pub symmetry: Symmetry,
+    /// Groups of rings of the same shape.
+    pub motifs: Vec<Motif>,
+    /// Parts, rings and their relations.
+    pub graph: Graph,
 }
 
 impl Analysis {
     /// `analysis.json`: `{"format": "neusoga-analysis/1", "invariants": {…}, "symmetry":
-    /// {…}}`, pretty-printed.
+    /// {…}, "motifs": […], "graph": {"nodes": […], "edges": […]}}`, pretty-printed.
     pub fn to_json(&self) -> String {
         #[derive(Serialize)]
         struct File<'a> {
@@ -142,9 +151,13 @@ pub fn analyze_sampled(
         band: edge_band(model, c, grid),
     };
     let symmetry = symmetry(&input, &opts.symmetry)?;
+    let motifs = motifs(model, &opts.motifs)?;
+    let graph = structure_graph(model, &symmetry.reflections, &motifs);
     Ok(Analysis {
         invariants,
         symmetry,
+        motifs,
+        graph,
     })
 }
 

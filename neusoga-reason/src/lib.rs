@@ -12,21 +12,30 @@
 //! * **Symmetry discovery** ([`Symmetry`]): mirror axes and the rotation order about the
 //!   centroid, each scored by the L1 distance between `G` and `G ∘ T` ([`symmetry`] module
 //!   docs say how exactly).
+//! * **Repeated motifs** ([`Motif`]): rings of the same shape up to a similarity, each member
+//!   with the transform from the group's representative and the residual ([`motifs`] module
+//!   docs).
+//! * **The structure graph** ([`Graph`]): parts and rings as nodes; `boundary`, `contains`,
+//!   `adjacent`, `mirror` and `same_motif` edges ([`graph`] module docs).
 //!
-//! [`analyze`] does both; [`Analysis::to_json`] writes `analysis.json`
+//! [`analyze`] does all of it; [`Analysis::to_json`] writes `analysis.json`
 //! (`"format": "neusoga-analysis/1"`). Angles are in degrees in `[0, 180)`, from +x toward +y
 //! in the pixel frame (y down).
 
 mod analysis;
 mod error;
+pub mod graph;
 mod invariants;
 mod moments;
+pub mod motifs;
 pub mod symmetry;
 
 pub use analysis::{analyze, analyze_sampled, Analysis, AnalysisOptions, ANALYSIS_FORMAT};
 pub use error::ReasonError;
+pub use graph::{structure_graph, Edge, Graph, Node};
 pub use invariants::{Betti, CentralMoments, Invariants, PrincipalAxis};
 pub use moments::{kernel_moments, Moments, MAX_ORDER};
+pub use motifs::{motifs, Motif, MotifMember, MotifOptions};
 pub use symmetry::{FieldSamples, Reflection, Rotation, Symmetry, SymmetryOptions};
 
 /// An angle in radians as degrees in `[0, 180)` (a direction of a line).
