@@ -27,7 +27,8 @@ pub enum Command {
     Run(RunArgs),
     /// Evaluate a saved model.json on a grid of any size and write field.npy or field.png.
     Eval(EvalArgs),
-    /// Analyse a saved model.json: write analysis.json (exact invariants and symmetries).
+    /// Analyse a saved model.json: write analysis.json (exact invariants, symmetries, motifs,
+    /// the structure graph) and analysis.svg.
     Analyze(AnalyzeArgs),
     /// Run many inputs (and views) in parallel; writes one folder per observation,
     /// reports.jsonl and a summary table. Every job runs; exit status 0 when all succeed, 2
@@ -204,7 +205,7 @@ pub struct AnalyzeArgs {
     /// A model.json written by `neusoga run`.
     #[arg(value_name = "MODEL")]
     pub model: PathBuf,
-    /// Output folder (created if needed); analysis.json goes into it.
+    /// Output folder (created if needed); analysis.json and analysis.svg go into it.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
 }

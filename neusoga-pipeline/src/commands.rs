@@ -397,7 +397,7 @@ fn read_model(path: &Path) -> Result<Model, CliError> {
         .map_err(|e| CliError::BadInput(format!("{}: {}", path.display(), one_line(e))))
 }
 
-/// `neusoga analyze`: `analysis.json` of a model ([`crate::pipeline::analyze_model`]), the
+/// `neusoga analyze`: `analysis.json` and `analysis.svg` of a model ([`crate::pipeline::analyze_model`]), the
 /// same as `neusoga run` writes for it.
 pub fn analyze(a: &AnalyzeArgs) -> Result<(), CliError> {
     let model = read_model(&a.model)?;
@@ -420,6 +420,9 @@ pub fn analyze(a: &AnalyzeArgs) -> Result<(), CliError> {
     json.push('\n');
     let path = a.out.join("analysis.json");
     artifacts::write_atomic(&path, json.as_bytes())
+        .map_err(|e| CliError::Runtime(e.to_string()))?;
+    let svg = neusoga_reason::svg::to_svg(&analysis, &model);
+    artifacts::write_atomic(&a.out.join("analysis.svg"), svg.as_bytes())
         .map_err(|e| CliError::Runtime(e.to_string()))?;
     println!("{}", path.display());
     Ok(())

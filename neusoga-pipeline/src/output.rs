@@ -335,6 +335,8 @@ impl RunFiles {
                 let mut json = analysis.to_json();
                 json.push('\n');
                 files.push(("analysis.json".to_string(), json.into_bytes()));
+                let svg = neusoga_reason::svg::to_svg(analysis, &a.model);
+                files.push(("analysis.svg".to_string(), svg.into_bytes()));
             }
         }
         Ok(RunFiles { files, report })

@@ -308,6 +308,7 @@ fn run_writes_every_file_and_eval_reproduces_the_field() {
         [
             ".neusoga-output",
             "analysis.json",
+            "analysis.svg",
             "edt.npy",
             "field.npy",
             "model.json",

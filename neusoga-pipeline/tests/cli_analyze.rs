@@ -36,6 +36,15 @@ fn analyze_reproduces_the_runs_analysis_json() {
     assert!(o.status.success(), "{}", stderr(&o));
     let again = std::fs::read_to_string(out.join("analysis.json")).unwrap();
     assert_eq!(again, written, "analyze and run agree to the byte");
+    let svg = std::fs::read_to_string(out.join("analysis.svg")).unwrap();
+    assert_eq!(
+        svg,
+        std::fs::read_to_string(dir.join("analysis.svg")).unwrap()
+    );
+    assert!(
+        svg.starts_with("<svg") && svg.matches("<polygon").count() == 16,
+        "the bicycle's rings"
+    );
 }
 
 #[test]

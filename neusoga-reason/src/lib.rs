@@ -18,7 +18,7 @@
 //! * **The structure graph** ([`Graph`]): parts and rings as nodes; `boundary`, `contains`,
 //!   `adjacent`, `mirror` and `same_motif` edges ([`graph`] module docs).
 //!
-//! [`analyze`] does all of it; [`Analysis::to_json`] writes `analysis.json`
+//! [`analyze`] does all of it; [`svg::to_svg`] draws it (`analysis.svg`); [`Analysis::to_json`] writes `analysis.json`
 //! (`"format": "neusoga-analysis/1"`). Angles are in degrees in `[0, 180)`, from +x toward +y
 //! in the pixel frame (y down).
 
@@ -28,6 +28,7 @@ pub mod graph;
 mod invariants;
 mod moments;
 pub mod motifs;
+pub mod svg;
 pub mod symmetry;
 
 pub use analysis::{analyze, analyze_sampled, Analysis, AnalysisOptions, ANALYSIS_FORMAT};

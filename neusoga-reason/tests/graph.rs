@@ -90,3 +90,41 @@ fn mirrored_parts_and_motifs_are_linked() {
         .expect("the motif edge");
     assert!(r < 0.5, "{r}");
 }
+
+#[test]
+fn the_svg_draws_the_axes_the_centre_and_the_motifs() {
+    let sq = |x: f64, y: f64| {
+        vec![
+            p(x, y),
+            p(x + 30.0, y),
+            p(x + 30.0, y + 30.0),
+            p(x, y + 30.0),
+        ]
+    };
+    let model = Model::new(
+        Kernel::new(3, 1.0).unwrap(),
+        vec![
+            ModelPart {
+                id: 0,
+                rings: vec![sq(10.0, 10.0)],
+            },
+            ModelPart {
+                id: 1,
+                rings: vec![sq(60.0, 10.0)],
+            },
+        ],
+    );
+    let a = analyze(&model, &AnalysisOptions::DEFAULT).unwrap();
+    let svg = neusoga_reason::svg::to_svg(&a, &model);
+    assert!(svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"));
+    let dashed = svg.matches("stroke-dasharray").count();
+    assert_eq!(dashed, a.symmetry.reflections.len());
+    assert_eq!(a.symmetry.rotation.order, Some(2), "{:?}", a.symmetry);
+    assert_eq!(svg.matches("<polygon").count(), 2);
+    assert_eq!(
+        svg.matches("fill=\"#e6194b\"").count(),
+        2,
+        "both squares in the first motif"
+    );
+    assert!(svg.contains(">2</text>"));
+}
