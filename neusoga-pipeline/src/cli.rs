@@ -30,6 +30,12 @@ pub enum Command {
     /// Analyse a saved model.json: write analysis.json (exact invariants, symmetries, motifs,
     /// the structure graph) and analysis.svg.
     Analyze(AnalyzeArgs),
+    /// Compare two model.json files: descriptor distance, alignment, symmetric difference
+    /// (JSON on stdout).
+    Compare(CompareArgs),
+    /// Index a collection of model.json files: each one's nearest neighbours and groups of
+    /// similar models (index.json).
+    Index(IndexArgs),
     /// Run many inputs (and views) in parallel; writes one folder per observation,
     /// reports.jsonl and a summary table. Every job runs; exit status 0 when all succeed, 2
     /// when every failure is bad input, 1 otherwise.
@@ -208,6 +214,31 @@ pub struct AnalyzeArgs {
     /// Output folder (created if needed); analysis.json and analysis.svg go into it.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+}
+
+/// `neusoga compare`.
+#[derive(Debug, Clone, Args)]
+pub struct CompareArgs {
+    /// The first model.json (the frame of the result).
+    #[arg(value_name = "A")]
+    pub a: PathBuf,
+    /// The second model.json (aligned onto the first).
+    #[arg(value_name = "B")]
+    pub b: PathBuf,
+}
+
+/// `neusoga index`.
+#[derive(Debug, Clone, Args)]
+pub struct IndexArgs {
+    /// model.json files, or folders searched for them (recursively).
+    #[arg(value_name = "PATH", required = true)]
+    pub paths: Vec<PathBuf>,
+    /// Output folder (created if needed); index.json goes into it.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Nearest neighbours listed per model.
+    #[arg(long, value_name = "K", default_value_t = 5)]
+    pub k: usize,
 }
 
 /// `neusoga eval`.

@@ -9,8 +9,8 @@ use rayon::prelude::*;
 
 use crate::artifacts::{self, ArtifactError};
 use crate::cli::{
-    AnalyzeArgs, BatchArgs, Cli, Command, CompositionKind, DemoArgs, EvalArgs, ObserveArgs,
-    PipelineArgs, PresetKind, RunArgs, SegmenterKind,
+    AnalyzeArgs, BatchArgs, Cli, Command, CompareArgs, CompositionKind, DemoArgs, EvalArgs,
+    IndexArgs, ObserveArgs, PipelineArgs, PresetKind, RunArgs, SegmenterKind,
 };
 use crate::demo;
 use crate::observe::{
@@ -65,6 +65,8 @@ pub fn execute(cli: Cli) -> Result<(), CliError> {
         Command::Run(a) => run(&a),
         Command::Eval(a) => eval(&a),
         Command::Analyze(a) => analyze(&a),
+        Command::Compare(a) => compare(&a),
+        Command::Index(a) => index(&a),
         Command::Batch(a) => batch(&a),
         Command::Demo(a) => demo_cmd(&a),
     }
@@ -400,21 +402,7 @@ fn read_model(path: &Path) -> Result<Model, CliError> {
 /// `neusoga analyze`: `analysis.json` and `analysis.svg` of a model ([`crate::pipeline::analyze_model`]), the
 /// same as `neusoga run` writes for it.
 pub fn analyze(a: &AnalyzeArgs) -> Result<(), CliError> {
-    let model = read_model(&a.model)?;
-    if let Some(im) = model.image {
-        let pixels = im.width as f64 * im.height as f64;
-        if pixels > crate::observe::MAX_PIXELS as f64 {
-            return Err(CliError::BadInput(format!(
-                "{}: the model's image is {}x{} px, more than the {} px an analysis samples",
-                a.model.display(),
-                im.width,
-                im.height,
-                crate::observe::MAX_PIXELS
-            )));
-        }
-    }
-    let analysis = crate::pipeline::analyze_model(&model)
-        .map_err(|e| CliError::BadInput(format!("{}: {}", a.model.display(), one_line(e))))?;
+    let (model, analysis) = analysed(&a.model)?;
     artifacts::create_dir_all(&a.out).map_err(|e| CliError::Runtime(e.to_string()))?;
     let mut json = analysis.to_json();
     json.push('\n');
@@ -423,6 +411,127 @@ pub fn analyze(a: &AnalyzeArgs) -> Result<(), CliError> {
         .map_err(|e| CliError::Runtime(e.to_string()))?;
     let svg = neusoga_reason::svg::to_svg(&analysis, &model);
     artifacts::write_atomic(&a.out.join("analysis.svg"), svg.as_bytes())
+        .map_err(|e| CliError::Runtime(e.to_string()))?;
+    println!("{}", path.display());
+    Ok(())
+}
+
+/// A model.json read and analysed, every failure one line of bad input.
+fn analysed(path: &Path) -> Result<(Model, neusoga_reason::Analysis), CliError> {
+    let model = read_model(path)?;
+    if let Some(im) = model.image {
+        if im.width as f64 * im.height as f64 > crate::observe::MAX_PIXELS as f64 {
+            return Err(CliError::BadInput(format!(
+                "{}: the model's image is {}x{} px, more than the {} px an analysis samples",
+                path.display(),
+                im.width,
+                im.height,
+                crate::observe::MAX_PIXELS
+            )));
+        }
+    }
+    let analysis = crate::pipeline::analyze_model(&model)
+        .map_err(|e| CliError::BadInput(format!("{}: {}", path.display(), one_line(e))))?;
+    Ok((model, analysis))
+}
+
+/// `neusoga compare`: the comparison of two models as JSON on stdout.
+pub fn compare(a: &CompareArgs) -> Result<(), CliError> {
+    let (ma, aa) = analysed(&a.a)?;
+    let (mb, ab) = analysed(&a.b)?;
+    let c = neusoga_reason::compare(&ma, &aa, &mb, &ab);
+    let json = serde_json::to_string_pretty(&c).map_err(|e| CliError::Runtime(e.to_string()))?;
+    println!("{json}");
+    Ok(())
+}
+
+/// The model.json files named or found under `paths` (folders searched recursively, in
+/// name order).
+fn model_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, CliError> {
+    fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> Result<(), CliError> {
+        let mut entries: Vec<PathBuf> = std::fs::read_dir(dir)
+            .map_err(|e| {
+                CliError::BadInput(format!("cannot read {}: {}", dir.display(), one_line(e)))
+            })?
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .collect();
+        entries.sort();
+        for p in entries {
+            if p.is_dir() {
+                walk(&p, out)?;
+            } else if p.file_name().is_some_and(|n| n == "model.json") {
+                out.push(p);
+            }
+        }
+        Ok(())
+    }
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            walk(p, &mut out)?;
+        } else if p.is_file() {
+            out.push(p.clone());
+        } else {
+            return Err(CliError::BadInput(format!(
+                "{}: no such file or folder",
+                p.display()
+            )));
+        }
+    }
+    if out.len() < 2 {
+        return Err(CliError::BadInput(format!(
+            "found {} model.json file(s); an index needs at least 2",
+            out.len()
+        )));
+    }
+    Ok(out)
+}
+
+/// `neusoga index`: `index.json` of a collection of models.
+pub fn index(a: &IndexArgs) -> Result<(), CliError> {
+    if a.k == 0 {
+        return Err(CliError::BadInput(
+            "invalid --k 0: expected at least 1".into(),
+        ));
+    }
+    let files = model_files(&a.paths)?;
+    let descriptors: Vec<neusoga_reason::Descriptor> = files
+        .iter()
+        .map(|f| analysed(f).map(|(_, an)| neusoga_reason::Descriptor::of(&an)))
+        .collect::<Result<_, _>>()?;
+    let idx = neusoga_reason::index(&descriptors, a.k);
+    let name = |i: usize| files[i].display().to_string();
+    let models: Vec<serde_json::Value> = files
+        .iter()
+        .enumerate()
+        .map(|(i, f)| {
+            serde_json::json!({
+                "path": f.display().to_string(),
+                "descriptor": descriptors[i].0,
+                "neighbours": idx.neighbours[i].iter().map(|n| serde_json::json!({
+                    "path": name(n.index), "distance": n.distance
+                })).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let groups: Vec<Vec<String>> = idx
+        .groups
+        .iter()
+        .map(|g| g.iter().map(|&i| name(i)).collect())
+        .collect();
+    let doc = serde_json::json!({
+        "format": "neusoga-index/1",
+        "scale": idx.scale,
+        "link": idx.link,
+        "models": models,
+        "groups": groups,
+    });
+    artifacts::create_dir_all(&a.out).map_err(|e| CliError::Runtime(e.to_string()))?;
+    let path = a.out.join("index.json");
+    let mut json =
+        serde_json::to_string_pretty(&doc).map_err(|e| CliError::Runtime(e.to_string()))?;
+    json.push('\n');
+    artifacts::write_atomic(&path, json.as_bytes())
         .map_err(|e| CliError::Runtime(e.to_string()))?;
     println!("{}", path.display());
     Ok(())

@@ -74,3 +74,44 @@ fn bad_models_are_one_line_and_exit_2() {
         assert!(!out.join("analysis.json").exists());
     }
 }
+
+#[test]
+fn compare_and_index_a_collection() {
+    let tmp = tempfile::tempdir().unwrap();
+    let run = tmp.path().join("demo");
+    let o = neusoga(&["demo", "--out", run.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let chair = run.join("demo-chair-xz/model.json");
+    let same = neusoga(&["compare", chair.to_str().unwrap(), chair.to_str().unwrap()]);
+    assert!(same.status.success(), "{}", stderr(&same));
+    let v: serde_json::Value = serde_json::from_slice(&same.stdout).unwrap();
+    assert!(v["iou"].as_f64().unwrap() > 0.999, "{v}");
+    assert!(v["descriptor_distance"].as_f64().unwrap() < 1e-9, "{v}");
+    let out = tmp.path().join("index");
+    let o = neusoga(&[
+        "index",
+        run.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--k",
+        "2",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let idx: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("index.json")).unwrap()).unwrap();
+    assert_eq!(idx["format"], "neusoga-index/1");
+    let models = idx["models"].as_array().unwrap();
+    assert_eq!(models.len(), 4, "the four demos");
+    for m in models {
+        assert_eq!(m["neighbours"].as_array().unwrap().len(), 2);
+        assert_ne!(m["neighbours"][0]["path"], m["path"]);
+    }
+    let lone = neusoga(&[
+        "index",
+        chair.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(lone.status.code(), Some(2));
+    assert!(stderr(&lone).contains("at least 2"), "{}", stderr(&lone));
+}

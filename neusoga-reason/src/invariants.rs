@@ -121,8 +121,10 @@ impl Invariants {
     }
 }
 
-/// Hu's seven invariants of moments about the centroid.
-fn hu_invariants(m: &Moments) -> [f64; 7] {
+/// Hu's seven invariants of moments taken about the centroid, from the normalised central
+/// moments `η_pq = μ_pq / μ00^{1 + (p+q)/2}` (Hu 1962; OpenCV's `HuMoments` of the same
+/// moments).
+pub fn hu_invariants(m: &Moments) -> [f64; 7] {
     let m00 = m.get(0, 0);
     let eta = |p: usize, q: usize| m.get(p, q) / m00.powf(1.0 + (p + q) as f64 / 2.0);
     let (n20, n02, n11) = (eta(2, 0), eta(0, 2), eta(1, 1));

@@ -17,12 +17,15 @@
 //!   docs).
 //! * **The structure graph** ([`Graph`]): parts and rings as nodes; `boundary`, `contains`,
 //!   `adjacent`, `mirror` and `same_motif` edges ([`graph`] module docs).
+//! * **Comparison** ([`compare()`], [`Descriptor`]): a distance between models' invariants,
+//!   and the symmetric difference after aligning one onto the other.
 //!
-//! [`analyze`] does all of it; [`svg::to_svg`] draws it (`analysis.svg`); [`Analysis::to_json`] writes `analysis.json`
-//! (`"format": "neusoga-analysis/1"`). Angles are in degrees in `[0, 180)`, from +x toward +y
-//! in the pixel frame (y down).
+//! [`analyze`] does all but the comparison; [`Analysis::to_json`] writes `analysis.json`
+//! (`"format": "neusoga-analysis/1"`) and [`svg::to_svg`] draws it (`analysis.svg`). Angles are
+//! in degrees in `[0, 180)`, from +x toward +y in the pixel frame (y down).
 
 mod analysis;
+pub mod compare;
 mod error;
 pub mod graph;
 mod invariants;
@@ -32,9 +35,10 @@ pub mod svg;
 pub mod symmetry;
 
 pub use analysis::{analyze, analyze_sampled, Analysis, AnalysisOptions, ANALYSIS_FORMAT};
+pub use compare::{compare, index, Comparison, Descriptor, Index, Neighbour};
 pub use error::ReasonError;
 pub use graph::{structure_graph, Edge, Graph, Node};
-pub use invariants::{Betti, CentralMoments, Invariants, PrincipalAxis};
+pub use invariants::{hu_invariants, Betti, CentralMoments, Invariants, PrincipalAxis};
 pub use moments::{kernel_moments, Moments, MAX_ORDER};
 pub use motifs::{motifs, Motif, MotifMember, MotifOptions};
 pub use symmetry::{FieldSamples, Reflection, Rotation, Symmetry, SymmetryOptions};
