@@ -23,7 +23,8 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Run the pipeline on one input and write model.json, model.svg, stages.png, edt.npy,
-    /// field.npy, topology.json and report.json (one subfolder per view when there are several).
+    /// field.npy, topology.json, report.json, analysis.json and analysis.svg (one subfolder
+    /// per view when there are several).
     Run(RunArgs),
     /// Evaluate a saved model.json on a grid of any size and write field.npy or field.png.
     Eval(EvalArgs),
