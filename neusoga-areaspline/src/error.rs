@@ -151,4 +151,10 @@ pub enum SplineError {
         /// The operating system's message.
         message: String,
     },
+    /// The model cannot be exported as code in this form.
+    #[error("cannot export the model: {reason}")]
+    Export {
+        /// Why, in words.
+        reason: String,
+    },
 }

@@ -16,11 +16,11 @@ pub(crate) struct Bspline1 {
     pub radius: f64,
     pub inv_h: f64,
     /// `coef[j][k]`: coefficient of `u^k` of the cardinal B-spline `N_d(j + u)` (so `B = N/h`).
-    coef: Vec<Vec<f64>>,
+    pub(crate) coef: Vec<Vec<f64>>,
     /// `cdf[j][k]`: coefficient of `u^k` of `C(k_j + h u) − C(k_j)`.
-    cdf: Vec<Vec<f64>>,
+    pub(crate) cdf: Vec<Vec<f64>>,
     /// `C(k_j)`, `j = 0..=d+1`.
-    cum: Vec<f64>,
+    pub(crate) cum: Vec<f64>,
     /// `dcoef[j][k]`: coefficient of `u^k` of `dN/du`.
     dcoef: Vec<Vec<f64>>,
     /// `mom[j][k]`: coefficient of `u^k` of `D(k_j + h u) − D(k_j)`, `D(x) = ∫_{−∞}^x s B(s) ds`.

@@ -97,6 +97,7 @@
 
 pub mod compose;
 mod error;
+pub mod export;
 mod field;
 mod frame;
 mod grid;
@@ -112,6 +113,7 @@ pub use compose::{
     RIntersection, RUnion, SmoothDifference, SmoothIntersection, SmoothUnion, Smoothing,
 };
 pub use error::SplineError;
+pub use export::{export, CodeWriter, ExportData, Language};
 pub use field::{Field, LEVEL};
 pub use frame::Frame;
 pub use grid::Grid;

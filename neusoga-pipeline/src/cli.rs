@@ -31,6 +31,9 @@ pub enum Command {
     /// Analyse a saved model.json: write analysis.json (exact invariants, symmetries, motifs,
     /// the structure graph) and analysis.svg.
     Analyze(AnalyzeArgs),
+    /// Export a saved model.json as a self-contained evaluator of G and its gradient in C,
+    /// Python or JavaScript.
+    Export(ExportArgs),
     /// Compare two model.json files: descriptor distance, alignment, symmetric difference
     /// (JSON on stdout).
     Compare(CompareArgs),
@@ -215,6 +218,31 @@ pub struct AnalyzeArgs {
     /// Output folder (created if needed); analysis.json and analysis.svg go into it.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
+}
+
+/// Languages of `neusoga export`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LanguageKind {
+    /// C99: `neusoga_value(x, y)`, `neusoga_gradient(x, y, out)`.
+    C,
+    /// Python 3: `value(x, y)`, `gradient(x, y)` (floats or numpy arrays).
+    Python,
+    /// JavaScript ES module: `value(x, y)`, `gradient(x, y)`.
+    Js,
+}
+
+/// `neusoga export`.
+#[derive(Debug, Clone, Args)]
+pub struct ExportArgs {
+    /// A model.json written by `neusoga run`.
+    #[arg(value_name = "MODEL")]
+    pub model: PathBuf,
+    /// The language of the evaluator.
+    #[arg(long, value_enum)]
+    pub lang: LanguageKind,
+    /// Write the source here (atomically) instead of to stdout.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<PathBuf>,
 }
 
 /// `neusoga compare`.

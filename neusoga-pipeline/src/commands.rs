@@ -10,7 +10,8 @@ use rayon::prelude::*;
 use crate::artifacts::{self, ArtifactError};
 use crate::cli::{
     AnalyzeArgs, BatchArgs, Cli, Command, CompareArgs, CompositionKind, DemoArgs, EvalArgs,
-    IndexArgs, ObserveArgs, PipelineArgs, PresetKind, RunArgs, SegmenterKind,
+    ExportArgs, IndexArgs, LanguageKind, ObserveArgs, PipelineArgs, PresetKind, RunArgs,
+    SegmenterKind,
 };
 use crate::demo;
 use crate::observe::{
@@ -65,6 +66,7 @@ pub fn execute(cli: Cli) -> Result<(), CliError> {
         Command::Run(a) => run(&a),
         Command::Eval(a) => eval(&a),
         Command::Analyze(a) => analyze(&a),
+        Command::Export(a) => export(&a),
         Command::Compare(a) => compare(&a),
         Command::Index(a) => index(&a),
         Command::Batch(a) => batch(&a),
@@ -433,6 +435,27 @@ fn analysed(path: &Path) -> Result<(Model, neusoga_reason::Analysis), CliError> 
     let analysis = crate::pipeline::analyze_model(&model)
         .map_err(|e| CliError::BadInput(format!("{}: {}", path.display(), one_line(e))))?;
     Ok((model, analysis))
+}
+
+/// `neusoga export`: the model's evaluator as source code, to stdout or `--out`.
+pub fn export(a: &ExportArgs) -> Result<(), CliError> {
+    let model = read_model(&a.model)?;
+    let lang = match a.lang {
+        LanguageKind::C => neusoga_areaspline::Language::C,
+        LanguageKind::Python => neusoga_areaspline::Language::Python,
+        LanguageKind::Js => neusoga_areaspline::Language::Js,
+    };
+    let code = neusoga_areaspline::export(&model, lang)
+        .map_err(|e| CliError::BadInput(format!("{}: {}", a.model.display(), one_line(e))))?;
+    match &a.out {
+        Some(path) => {
+            artifacts::write_atomic(path, code.as_bytes())
+                .map_err(|e| CliError::Runtime(e.to_string()))?;
+            println!("{}", path.display());
+        }
+        None => print!("{code}"),
+    }
+    Ok(())
 }
 
 /// `neusoga compare`: the comparison of two models as JSON on stdout.
