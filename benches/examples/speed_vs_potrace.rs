@@ -124,7 +124,17 @@ struct Case {
     potrace: Vec<f64>,
 }
 
-fn main() {
+/// The command line: rounds, runs per timing, data folder, views, COCO or not.
+struct Args {
+    rounds: usize,
+    k: usize,
+    data: PathBuf,
+    views: Vec<View>,
+    coco: bool,
+}
+
+/// `ROUNDS [K [DATA [VIEWS [coco]]]]`; a bad argument exits 2 with one line.
+fn parse_args() -> Args {
     let mut args = std::env::args().skip(1);
     let rounds: usize = args
         .next()
@@ -161,22 +171,17 @@ fn main() {
             std::process::exit(2);
         }
     };
-    if Command::new("potrace")
-        .arg("--version")
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .status()
-        .is_err()
-    {
-        println!("skipped: no `potrace` on PATH (Debian: apt-get install potrace)");
-        return;
+    Args {
+        rounds,
+        k,
+        data,
+        views,
+        coco,
     }
-    let dir = std::env::temp_dir().join(format!("neusoga-vs-potrace-{}", std::process::id()));
-    if let Err(e) = std::fs::create_dir_all(&dir) {
-        eprintln!("error: cannot create {}: {e}", dir.display());
-        std::process::exit(1);
-    }
-    let svg = dir.join("out.svg");
+}
+
+/// The synthetic masks, then the real ones the data holds (said so when none).
+fn inputs(args: &Args) -> Vec<(String, Kind, Array2<bool>)> {
     let mut inputs: Vec<(String, Kind, Array2<bool>)> = [
         ("shared blob", masks::blob(1024, 1024, 1)),
         ("shared thin", masks::thin(1024, 1024, 1)),
@@ -186,88 +191,99 @@ fn main() {
     .into_iter()
     .map(|(n, m)| (n.to_string(), Kind::Synthetic, m))
     .collect();
-    let real = modelnet_1024(&data, &views);
+    let real = modelnet_1024(&args.data, &args.views);
     if real.is_empty() {
         println!(
             "no ModelNet40 files under {}: the real masks are skipped",
-            data.display()
+            args.data.display()
         );
     }
     inputs.extend(
         real.into_iter()
             .map(|o| (format!("{} {}", o.source, o.view), Kind::ModelNet, o.mask)),
     );
-    if coco {
-        let masks = coco_1024(&data);
+    if args.coco {
+        let masks = coco_1024(&args.data);
         if masks.is_empty() {
-            println!("no COCO-MINI polygons under {}: skipped", data.display());
+            println!(
+                "no COCO-MINI polygons under {}: skipped",
+                args.data.display()
+            );
         }
         inputs.extend(masks.into_iter().map(|(n, m)| (n, Kind::Coco, m)));
     }
+    inputs
+}
+
+/// Each input's PBM written into `dir`, as a case without timings.
+fn cases(inputs: Vec<(String, Kind, Array2<bool>)>, dir: &Path) -> Result<Vec<Case>, String> {
+    let mut cases = Vec::new();
+    for (i, (name, kind, mask)) in inputs.into_iter().enumerate() {
+        let pbm = dir.join(format!("case{i}.pbm"));
+        write_pbm(&mask, &pbm).map_err(|e| format!("cannot write {}: {e}", pbm.display()))?;
+        cases.push(Case {
+            obs: Observation::from_mask(mask, name.clone()),
+            name,
+            kind,
+            pbm,
+            ratios: Vec::new(),
+            ours: Vec::new(),
+            potrace: Vec::new(),
+        });
+    }
+    Ok(cases)
+}
+
+/// The warm-up, then `rounds` rounds of potrace, the pipeline, potrace per case, printed.
+fn time_rounds(cases: &mut [Case], args: &Args, svg: &Path) -> Result<(), String> {
+    let (rounds, k) = (args.rounds, args.k);
     let mut p = Pipeline::new(PipelineOptions {
         metrics: false,
         field: false,
         analysis: false,
         ..PipelineOptions::default()
     });
-    let mut cases = Vec::new();
-    let result = (|| -> Result<(), String> {
-        for (i, (name, kind, mask)) in inputs.into_iter().enumerate() {
-            let pbm = dir.join(format!("case{i}.pbm"));
-            write_pbm(&mask, &pbm).map_err(|e| format!("cannot write {}: {e}", pbm.display()))?;
-            cases.push(Case {
-                obs: Observation::from_mask(mask, name.clone()),
-                name,
-                kind,
-                pbm,
-                ratios: Vec::new(),
-                ours: Vec::new(),
-                potrace: Vec::new(),
-            });
-        }
-        // warm-up: page cache, allocator, rayon's threads
-        for c in &cases {
-            potrace_ms(&c.pbm, &svg, 2)?;
-            pipeline_ms(&mut p, &c.obs, 2)?;
-        }
-        println!("{rounds} rounds, {k} runs per timing; ms and ratio per round and mask:");
-        for round in 1..=rounds {
-            let mut line = format!("round {round:>2}:");
-            let mut real_line = String::new();
-            for c in &mut cases {
-                let before = potrace_ms(&c.pbm, &svg, k)?;
-                let ours = pipeline_ms(&mut p, &c.obs, k)?;
-                let after = potrace_ms(&c.pbm, &svg, k)?;
-                let pot = 0.5 * (before + after);
-                c.ratios.push(ours / pot);
-                c.ours.push(ours);
-                c.potrace.push(pot);
-                if c.kind != Kind::Synthetic {
-                    real_line.push_str(&format!(" {:.2}", ours / pot));
-                } else {
-                    line.push_str(&format!(
-                        "  {} {ours:.1}/{pot:.1} = {:.2}×",
-                        c.name,
-                        ours / pot
-                    ));
-                }
-            }
-            println!("{line}");
-            if !real_line.is_empty() {
-                println!("          real masks, ratios:{real_line}");
-            }
-        }
-        Ok(())
-    })();
-    let _ = std::fs::remove_dir_all(&dir);
-    if let Err(e) = result {
-        eprintln!("error: {e}");
-        std::process::exit(1);
+    // warm-up: page cache, allocator, rayon's threads
+    for c in cases.iter() {
+        potrace_ms(&c.pbm, svg, 2)?;
+        pipeline_ms(&mut p, &c.obs, 2)?;
     }
+    println!("{rounds} rounds, {k} runs per timing; ms and ratio per round and mask:");
+    for round in 1..=rounds {
+        let mut line = format!("round {round:>2}:");
+        let mut real_line = String::new();
+        for c in cases.iter_mut() {
+            let before = potrace_ms(&c.pbm, svg, k)?;
+            let ours = pipeline_ms(&mut p, &c.obs, k)?;
+            let after = potrace_ms(&c.pbm, svg, k)?;
+            let pot = 0.5 * (before + after);
+            c.ratios.push(ours / pot);
+            c.ours.push(ours);
+            c.potrace.push(pot);
+            if c.kind != Kind::Synthetic {
+                real_line.push_str(&format!(" {:.2}", ours / pot));
+            } else {
+                line.push_str(&format!(
+                    "  {} {ours:.1}/{pot:.1} = {:.2}×",
+                    c.name,
+                    ours / pot
+                ));
+            }
+        }
+        println!("{line}");
+        if !real_line.is_empty() {
+            println!("          real masks, ratios:{real_line}");
+        }
+    }
+    Ok(())
+}
+
+/// The table of every case: medians and ranges of both timings and of their ratio.
+fn print_table(cases: &[Case]) {
     println!();
     println!("| 1024² mask | pipeline median (range), ms | potrace CLI median (range), ms | ratio median (range) | rounds ≤ 2× |");
     println!("|---|---|---|---|---|");
-    for c in &cases {
+    for c in cases {
         let range = |v: &[f64]| {
             let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
             let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -286,6 +302,10 @@ fn main() {
             c.ratios.len()
         );
     }
+}
+
+/// The summary of the real masks of each kind.
+fn print_real(cases: &[Case]) {
     for (kind, what) in [
         (Kind::ModelNet, "ModelNet40 views at 1024²"),
         (Kind::Coco, "COCO-MINI polygons scaled into 1024²"),
@@ -306,6 +326,41 @@ fn main() {
             all.len()
         );
     }
+}
+
+fn main() {
+    let args = parse_args();
+    if Command::new("potrace")
+        .arg("--version")
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status()
+        .is_err()
+    {
+        println!("skipped: no `potrace` on PATH (Debian: apt-get install potrace)");
+        return;
+    }
+    let dir = std::env::temp_dir().join(format!("neusoga-vs-potrace-{}", std::process::id()));
+    if let Err(e) = std::fs::create_dir_all(&dir) {
+        eprintln!("error: cannot create {}: {e}", dir.display());
+        std::process::exit(1);
+    }
+    let svg = dir.join("out.svg");
+    let inputs = inputs(&args);
+    let result = cases(inputs, &dir).and_then(|mut cases| {
+        time_rounds(&mut cases, &args, &svg)?;
+        Ok(cases)
+    });
+    let _ = std::fs::remove_dir_all(&dir);
+    let cases = match result {
+        Ok(c) => c,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(1);
+        }
+    };
+    print_table(&cases);
+    print_real(&cases);
 }
 
 /// The polygon annotations of `data/coco/COCO-MINI/instances_val2017.json` with an area of at
