@@ -241,13 +241,7 @@ impl Pipeline {
         });
         let (edt, topology, early) =
             schedule::front(self.extractor.as_ref(), obs, early, &mut timings)?;
-        let rings = topology.betti.b0 + topology.betti.b1;
-        if rings > options.max_rings {
-            return Err(PipelineError::TooManyRings {
-                rings,
-                limit: options.max_rings,
-            });
-        }
+        check_ring_count(options, &topology)?;
         let plan = RadiusPlan::new(options, budget, &topology);
 
         // P, and the first synthesis of the mask's geometry beside it
@@ -286,29 +280,16 @@ impl Pipeline {
             plan: &plan,
             geometry_options: &params.geometry,
         };
-        let symbol = symbol::symbol(&inputs, geometry, first)?;
-        let Symbol {
-            synthesis: Synthesis { rendered, .. },
-            geometry,
-            traced_options,
-            tried,
-            traced,
-            refit_ms,
-        } = symbol;
-        if let Some(g) = traced_options {
-            params.geometry = g;
-        }
-        let Rendered {
+        let Chosen {
             model,
             field: field_g,
             mask: model_mask,
             kernel,
-        } = rendered;
-        // the chosen synthesis's field, when its mask came by convolution
-        let field_g = match field_g {
-            Some(f) => f,
-            None => model.field()?,
-        };
+            geometry,
+            tried,
+            traced,
+            refit_ms,
+        } = chosen(symbol::symbol(&inputs, geometry, first)?, &mut params)?;
         // the fallback's stage G counts as geometry, its syntheses as symbol
         timings.geometry += refit_ms;
         timings.symbol = ms(t) - refit_ms + first_ms;
@@ -325,15 +306,7 @@ impl Pipeline {
             reach: options.boundary_reach(),
         };
         if !any_object(&model_mask) {
-            return Err(PipelineError::EmptyModel {
-                pixels: obs.mask.iter().filter(|&&b| b).count(),
-                // the components lost are the whole model: the reasons are the rest
-                lost: measured
-                    .lost(neusoga_topo::Betti { b0: 0, b1: 0 })
-                    .into_iter()
-                    .filter(|l| !matches!(l, LostFeature::Components { .. }))
-                    .collect(),
-            });
+            return Err(empty_model(obs, &measured));
         }
         let (boundary, metrics) = measure(options.metrics, &model, &measured, &mut timings)?;
         let (analysis, analysis_ms) =
@@ -355,12 +328,7 @@ impl Pipeline {
             segmentation,
             partition,
             segmentation_steps: steps,
-            // a union's field holds the part splines, and so does a one-part sum
-            splines: if !field_g.is_sum() || model.parts.len() == 1 {
-                field_g.into_parts()
-            } else {
-                model.splines()?
-            },
+            splines: part_splines(field_g, &model)?,
             geometry: geometry.parts,
             part_rings: geometry.rings,
             model,
@@ -375,6 +343,96 @@ impl Pipeline {
             timings,
         })
     }
+}
+
+/// [`PipelineError::TooManyRings`] when the observation has more components and holes than
+/// [`PipelineOptions::max_rings`].
+fn check_ring_count(
+    options: &PipelineOptions,
+    topology: &neusoga_topo::Topology,
+) -> Result<(), PipelineError> {
+    let rings = topology.betti.b0 + topology.betti.b1;
+    if rings > options.max_rings {
+        return Err(PipelineError::TooManyRings {
+            rings,
+            limit: options.max_rings,
+        });
+    }
+    Ok(())
+}
+
+/// What stage S settled on, its field built.
+struct Chosen {
+    model: neusoga_areaspline::Model,
+    field: neusoga_areaspline::ModelField,
+    mask: ndarray::Array2<bool>,
+    kernel: neusoga_areaspline::Kernel,
+    geometry: Geometry,
+    tried: Vec<f64>,
+    traced: Option<TracedFallback>,
+    refit_ms: f64,
+}
+
+/// The chosen synthesis of stage S with its field (built here when its mask came by
+/// convolution); the traced fallback's stage-G options go into `params`.
+fn chosen(symbol: Symbol, params: &mut Parameters) -> Result<Chosen, PipelineError> {
+    let Symbol {
+        synthesis: Synthesis { rendered, .. },
+        geometry,
+        traced_options,
+        tried,
+        traced,
+        refit_ms,
+    } = symbol;
+    if let Some(g) = traced_options {
+        params.geometry = g;
+    }
+    let Rendered {
+        model,
+        field,
+        mask,
+        kernel,
+    } = rendered;
+    let field = match field {
+        Some(f) => f,
+        None => model.field()?,
+    };
+    Ok(Chosen {
+        model,
+        field,
+        mask,
+        kernel,
+        geometry,
+        tried,
+        traced,
+        refit_ms,
+    })
+}
+
+/// [`PipelineError::EmptyModel`] with the reasons the model lost everything (the components
+/// lost are the whole model: the reasons are the rest).
+fn empty_model(obs: &Observation, measured: &Measured<'_>) -> PipelineError {
+    PipelineError::EmptyModel {
+        pixels: obs.mask.iter().filter(|&&b| b).count(),
+        lost: measured
+            .lost(neusoga_topo::Betti { b0: 0, b1: 0 })
+            .into_iter()
+            .filter(|l| !matches!(l, LostFeature::Components { .. }))
+            .collect(),
+    }
+}
+
+/// The parts' splines: a union's field holds them, and so does a one-part sum; otherwise
+/// they are built from the model.
+fn part_splines(
+    field: neusoga_areaspline::ModelField,
+    model: &neusoga_areaspline::Model,
+) -> Result<Vec<neusoga_areaspline::AreaSpline>, PipelineError> {
+    Ok(if !field.is_sum() || model.parts.len() == 1 {
+        field.into_parts()
+    } else {
+        model.splines()?
+    })
 }
 
 /// G at every pixel centre when [`PipelineOptions::field`] is on (else a 0 × 0 array), timed

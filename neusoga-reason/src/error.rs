@@ -44,3 +44,18 @@ pub enum ReasonError {
     #[error(transparent)]
     Spline(#[from] SplineError),
 }
+
+impl ReasonError {
+    /// `Err(ReasonError::Option { … })`: the option `name` is `value`, not in `expected`.
+    pub(crate) fn out_of_range(
+        name: &'static str,
+        value: f64,
+        expected: &'static str,
+    ) -> Result<(), ReasonError> {
+        Err(ReasonError::Option {
+            name,
+            value,
+            expected,
+        })
+    }
+}

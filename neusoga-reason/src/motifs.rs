@@ -75,13 +75,7 @@ impl MotifOptions {
     /// Checks the ranges: `samples` 8 to 4096, the tolerances positive and finite, `min_size`
     /// finite and ≥ 0.
     pub fn validate(&self) -> Result<(), ReasonError> {
-        let bad = |name, value: f64, expected| {
-            Err(ReasonError::Option {
-                name,
-                value,
-                expected,
-            })
-        };
+        let bad = ReasonError::out_of_range;
         if !(8..=4096).contains(&self.samples) {
             return bad("samples", self.samples as f64, "8 to 4096");
         }

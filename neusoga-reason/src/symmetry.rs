@@ -78,13 +78,7 @@ impl SymmetryOptions {
     /// Checks the ranges: tolerance positive and finite, `max_order ≥ 2`, `angles` 64 to
     /// 65 536, `max_radii` 8 to 65 536.
     pub fn validate(&self) -> Result<(), ReasonError> {
-        let bad = |name, value: f64, expected| {
-            Err(ReasonError::Option {
-                name,
-                value,
-                expected,
-            })
-        };
+        let bad = ReasonError::out_of_range;
         if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
             return bad("tolerance", self.tolerance, "positive and finite (px)");
         }
