@@ -60,7 +60,7 @@ pub use neusoga_areaspline as areaspline;
 pub use neusoga_edt as edt;
 /// Stage P: perception — the segmenters and the partition step ([`neusoga_percept`]).
 pub use neusoga_percept as percept;
-/// After stage S: invariants and symmetries of the model ([`neusoga_reason`]).
+/// After stage S: invariants, symmetries, motifs and graph of the model ([`neusoga_reason`]).
 pub use neusoga_reason as reason;
 /// Stage G: geometry — contours fused across scales, control polygons
 /// ([`neusoga_scalespace`]).

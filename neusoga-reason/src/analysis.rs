@@ -1,4 +1,5 @@
-//! The analysis of a model: its invariants and symmetries, and `analysis.json`.
+//! The analysis of a model: its invariants, symmetries, motifs and structure graph, and
+//! `analysis.json`.
 
 use crate::graph::{structure_graph, Graph};
 use crate::invariants::Invariants;

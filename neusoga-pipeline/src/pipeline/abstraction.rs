@@ -28,7 +28,7 @@ pub struct Timings {
     pub level_set: f64,
     /// Metrics.
     pub metrics: f64,
-    /// The analysis (invariants and symmetries).
+    /// The analysis (invariants, symmetries, motifs, graph).
     pub analysis: f64,
     /// Wall time of the whole run. Stages may overlap: with a segmenter that keeps the mask
     /// ([`neusoga_percept::Segmenter::keeps_mask`], e.g. the identity) the geometry of the mask runs concurrently
@@ -82,8 +82,8 @@ pub struct Abstraction {
     pub parameters: Parameters,
     /// Metrics (`None` when disabled).
     pub metrics: Option<Metrics>,
-    /// The model's invariants and symmetries (`None` when [`crate::PipelineOptions::analysis`]
-    /// is off).
+    /// The model's invariants, symmetries, motifs and graph (`None` when
+    /// [`crate::PipelineOptions::analysis`] is off).
     pub analysis: Option<neusoga_reason::Analysis>,
     /// Per-stage timings.
     pub timings: Timings,

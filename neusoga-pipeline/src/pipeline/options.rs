@@ -113,8 +113,8 @@ pub struct PipelineOptions {
     pub geometry: Option<GeometryOptions>,
     /// Compute the boundary curve and the metrics. Default: `true`.
     pub metrics: bool,
-    /// Analyse the model ([`crate::Abstraction::analysis`]: invariants and symmetries, for
-    /// `analysis.json`). Default: `true`.
+    /// Analyse the model ([`crate::Abstraction::analysis`]: invariants, symmetries, motifs,
+    /// graph; for `analysis.json`). Default: `true`.
     pub analysis: bool,
     /// The most rings (components and holes of the observation) a run takes, ≥ 1; more is
     /// [`PipelineError::TooManyRings`], found by stage T before the costly stages (random noise

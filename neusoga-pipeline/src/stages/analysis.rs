@@ -1,4 +1,4 @@
-//! The reasoning after stage S: the model's exact invariants and its symmetries
+//! The reasoning after stage S: the model's exact invariants, symmetries, motifs and graph
 //! ([`neusoga_reason`]), for `analysis.json`.
 
 use std::time::Instant;

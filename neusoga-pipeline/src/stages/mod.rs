@@ -7,7 +7,7 @@
 //! * [`symbol`]: stage S as a whole (the radius search, then the traced fallback);
 //! * [`radius`]: the Betti check's search over the kernel radius and the kernel's reason;
 //! * [`measure`]: the boundary curve `F = 0` and the metrics;
-//! * [`analysis`]: the model's invariants and symmetries (`neusoga-reason`).
+//! * [`analysis`]: the model's invariants, symmetries, motifs and graph (`neusoga-reason`).
 //!
 //! Which stages run beside which is [`crate::schedule`]'s business, not theirs.
 
