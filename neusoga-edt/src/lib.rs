@@ -45,7 +45,7 @@
 //! | 1×1 `true` | `[[+∞]]` (no background), or `[[1]]` with `outside_is_background` |
 //! | 2×2 with one `false` pixel | 1 beside it, √2 diagonally |
 //! | all background | all zeros |
-//! | all foreground (no background anywhere) | every distance `+∞` (squared: `+∞`), as in SciPy since it stopped returning distances to the phantom pixel `(−1, 0)` (scipy/scipy#1616); [`feature_transform`] returns [`EdtError::NoBackground`]; with `outside_is_background` the distances are to the outside |
+//! | all foreground (no background anywhere) | every distance `+∞` (squared: `+∞`): there is no background to measure to (SciPy 1.17 instead measures to a phantom background pixel at `(−1, 0)`); [`feature_transform`] returns [`EdtError::NoBackground`]; with `outside_is_background` the distances are to the outside |
 //! | 1×N, N×1, 1×100000 | the 1-D distance to the nearest `false` pixel along the line |
 //!
 //! # Algorithm

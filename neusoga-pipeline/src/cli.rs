@@ -308,6 +308,10 @@ pub struct BatchArgs {
     /// Write only report.json per observation (no figures, no rasters).
     #[arg(long)]
     pub reports_only: bool,
+    /// Run only shard I of N (0 ≤ I < N): the jobs (input, view) whose index in the batch is I
+    /// modulo N, for the array jobs of a cluster scheduler (give each shard its own --out).
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
     /// Observation options.
     #[command(flatten)]
     pub observe: ObserveArgs,
@@ -328,6 +332,56 @@ pub struct DemoArgs {
     /// Pipeline options.
     #[command(flatten)]
     pub pipeline: PipelineArgs,
+}
+
+/// The observation and pipeline options of an empty command line: the defaults every
+/// front end (the CLI, the Python package) shares.
+#[derive(Debug, Parser)]
+#[command(name = "neusoga")]
+struct Defaults {
+    #[command(flatten)]
+    observe: ObserveArgs,
+    #[command(flatten)]
+    pipeline: PipelineArgs,
+}
+
+impl Defaults {
+    fn parse_empty() -> Defaults {
+        // an empty command line always parses: every argument has a default
+        Defaults::try_parse_from(["neusoga"]).unwrap_or_else(|e| unreachable!("{e}"))
+    }
+}
+
+impl Default for ObserveArgs {
+    /// The command line's defaults (`--view xy --resolution 512 …`).
+    fn default() -> Self {
+        Defaults::parse_empty().observe
+    }
+}
+
+impl Default for PipelineArgs {
+    /// The command line's defaults (`--segmenter identity --preset default --max-error 1 …`).
+    fn default() -> Self {
+        Defaults::parse_empty().pipeline
+    }
+}
+
+#[cfg(test)]
+mod default_tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_the_command_lines() {
+        let o = ObserveArgs::default();
+        assert_eq!(
+            (o.view.as_str(), o.resolution, o.threshold),
+            ("xy", 512, 127)
+        );
+        let p = PipelineArgs::default();
+        assert_eq!(p.segmenter, SegmenterKind::Identity);
+        assert_eq!((p.max_error, p.degree, p.radius), (1.0, 3, None));
+        assert_eq!(p.composition, CompositionKind::Sum);
+    }
 }
 
 #[cfg(all(test, feature = "sam"))]

@@ -19,7 +19,9 @@ use crate::observe::{
 };
 use crate::outdir::OutputDir;
 use crate::output::{OutputOptions, Report, RunFiles};
-use crate::pipeline::{short_number, Overlap, Pipeline, PipelineError, PipelineOptions, Preset};
+use crate::pipeline::{
+    short_number, Abstraction, Overlap, Pipeline, PipelineError, PipelineOptions, Preset,
+};
 use neusoga_areaspline::Model;
 use neusoga_percept::PerceptError;
 
@@ -53,7 +55,8 @@ impl From<ArtifactError> for CliError {
     }
 }
 
-fn one_line(s: impl std::fmt::Display) -> String {
+/// `s` displayed on one line: every run of whitespace (line breaks included) made one space.
+pub fn one_line(s: impl std::fmt::Display) -> String {
     s.to_string()
         .split_whitespace()
         .collect::<Vec<_>>()
@@ -229,37 +232,52 @@ fn sanitize(s: &str) -> String {
         .collect()
 }
 
+/// Runs the pipeline on one observation; a failure is bad input or a runtime error as for the
+/// command line, its message prefixed with the observation's source and view.
+pub fn run_one(pipeline: &mut Pipeline, o: &Observation) -> Result<Abstraction, CliError> {
+    pipeline.run(o).map_err(|e| {
+        let msg = format!("{} ({}): {}", o.source, o.view, one_line(&e));
+        match e {
+            PipelineError::EmptyObservation { .. }
+            | PipelineError::EmptyModel { .. }
+            | PipelineError::TooManyRings { .. }
+            | PipelineError::Geometry(neusoga_scalespace::GeomError::TooManyRings { .. })
+            | PipelineError::Segmentation(
+                PerceptError::TooManyPrompts { .. }
+                | PerceptError::TooManyPoints { .. }
+                | PerceptError::ElongatedImage { .. },
+            )
+            | PipelineError::InvalidOption { .. } => CliError::BadInput(msg),
+            _ => CliError::Runtime(msg),
+        }
+    })
+}
+
+/// [`run_one`], then the observation's files rendered (nothing is written).
+pub fn process_one(
+    pipeline: &mut Pipeline,
+    o: &Observation,
+    out: OutputOptions,
+) -> Result<RunFiles, CliError> {
+    let a = run_one(pipeline, o)?;
+    Ok(RunFiles::build(o, &a, out)?)
+}
+
 /// Run the pipeline on each observation and render the files (nothing is written).
 fn process(
     pipeline: &mut Pipeline,
     observations: &[Observation],
     out: OutputOptions,
 ) -> Result<Vec<(Observation, RunFiles)>, CliError> {
-    let mut done = Vec::new();
-    for o in observations {
-        let a = pipeline.run(o).map_err(|e| {
-            let msg = format!("{} ({}): {}", o.source, o.view, one_line(&e));
-            match e {
-                PipelineError::EmptyObservation { .. }
-                | PipelineError::EmptyModel { .. }
-                | PipelineError::TooManyRings { .. }
-                | PipelineError::Geometry(neusoga_scalespace::GeomError::TooManyRings { .. })
-                | PipelineError::Segmentation(
-                    PerceptError::TooManyPrompts { .. }
-                    | PerceptError::TooManyPoints { .. }
-                    | PerceptError::ElongatedImage { .. },
-                )
-                | PipelineError::InvalidOption { .. } => CliError::BadInput(msg),
-                _ => CliError::Runtime(msg),
-            }
-        })?;
-        let files = RunFiles::build(o, &a, out)?;
-        done.push((o.clone(), files));
-    }
-    Ok(done)
+    observations
+        .iter()
+        .map(|o| Ok((o.clone(), process_one(pipeline, o, out)?)))
+        .collect()
 }
 
-fn folder_names(observations: &[Observation]) -> Vec<String> {
+/// The folder name of each observation of one input: its view, sanitised, repeats numbered
+/// (`coco`, `coco-1`, …).
+pub fn folder_names(observations: &[Observation]) -> Vec<String> {
     // Repeated names (COCO categories give several observations of one "view") are numbered.
     numbered(observations.iter().map(|o| sanitize(&o.view)).collect())
 }
@@ -293,7 +311,7 @@ fn truncate(s: &str, n: usize) -> String {
 }
 
 /// Adds to each observation the options of the command line that do not apply to `input`.
-fn note_ignored_options(
+pub fn note_ignored_options(
     observations: &mut [Observation],
     o: &ObserveArgs,
     p: &PipelineArgs,
@@ -385,6 +403,39 @@ fn scaled_size(width: usize, height: usize, scale: f64) -> Result<(usize, usize)
         )));
     }
     Ok((w as usize, h as usize))
+}
+
+/// The grid `eval` samples `model` on: `size` (W, H) or else the model's image size times
+/// `scale`; output pixel (r, c) has its centre at model coordinates ((c + ½)/S, (r + ½)/S).
+pub fn eval_grid(
+    model: &Model,
+    size: Option<(usize, usize)>,
+    scale: f64,
+) -> Result<Grid, CliError> {
+    if !(scale.is_finite() && scale > 0.0) {
+        return Err(CliError::BadInput(format!(
+            "invalid --scale {}: expected a finite value > 0",
+            short_number(scale)
+        )));
+    }
+    let (w, h) = match size {
+        Some((w, h)) if w == 0 || h == 0 || w > MAX_EVAL_SIDE || h > MAX_EVAL_SIDE => {
+            return Err(CliError::BadInput(format!(
+                "invalid size {w}x{h}: each side must be 1 to {MAX_EVAL_SIDE}"
+            )))
+        }
+        Some(s) => s,
+        None => match model.image {
+            Some(im) => scaled_size(im.width, im.height, scale)?,
+            None => {
+                return Err(CliError::BadInput(
+                    "the model has no image size; give --size WxH".into(),
+                ))
+            }
+        },
+    };
+    let s = scale;
+    Ok(Grid::new(0.5 / s, 0.5 / s, 1.0 / s, 1.0 / s, w, h))
 }
 
 /// A model.json read and parsed, every failure one line of bad input.
@@ -563,29 +614,12 @@ pub fn index(a: &IndexArgs) -> Result<(), CliError> {
 /// `neusoga eval`.
 pub fn eval(a: &EvalArgs) -> Result<(), CliError> {
     let model = read_model(&a.model)?;
-    if !(a.scale.is_finite() && a.scale > 0.0) {
-        return Err(CliError::BadInput(format!(
-            "invalid --scale {}: expected a finite value > 0",
-            short_number(a.scale)
-        )));
-    }
-    let (w, h) = match &a.size {
-        Some(s) => parse_size(s)?,
-        None => match model.image {
-            Some(im) => scaled_size(im.width, im.height, a.scale)?,
-            None => {
-                return Err(CliError::BadInput(
-                    "the model has no image size; give --size WxH".into(),
-                ))
-            }
-        },
-    };
-    let s = a.scale;
-    // Output pixel (r, c) centre ↦ model coordinates ((c + 0.5)/S, (r + 0.5)/S).
-    let grid = Grid::new(0.5 / s, 0.5 / s, 1.0 / s, 1.0 / s, w, h);
+    let size = a.size.as_deref().map(parse_size).transpose()?;
+    let grid = eval_grid(&model, size, a.scale)?;
     let field = model
         .sample(&grid)
         .map_err(|e| CliError::BadInput(format!("{}: {}", a.model.display(), one_line(e))))?;
+    let (h, w) = field.dim();
     let ext = a
         .out
         .extension()
@@ -632,12 +666,16 @@ struct JobFailure {
 /// A batch job's index and its reports (or its failure).
 type JobResult = (usize, Result<Vec<Report>, JobFailure>);
 
-/// One unit of batch work.
-struct Job {
-    input: PathBuf,
-    view: Option<View>,
-    /// The folder-name stem of the input, unique within the batch.
-    stem: String,
+/// One unit of batch work: an input, and the view for a 3-D input.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BatchJob {
+    /// The input file.
+    pub input: PathBuf,
+    /// The one view to project (3-D inputs), `None` for every other input.
+    pub view: Option<View>,
+    /// The folder-name stem of the input, unique within the batch: its folders are
+    /// `STEM-NAME`, NAME from [`folder_names`].
+    pub stem: String,
 }
 
 /// Folder-name stems for `inputs`, unique within the batch: the file stem, with as many parent
@@ -698,8 +736,9 @@ fn numbered(mut names: Vec<String>) -> Vec<String> {
     names
 }
 
-/// One job per (3-D input, view); other inputs are one job each.
-fn batch_jobs(inputs: &[PathBuf], oopts: &ObserveOptions) -> Vec<Job> {
+/// The jobs of a batch: one per (3-D input, view) of `oopts.views`, in input order then view
+/// order; every other input is one job.
+pub fn batch_jobs(inputs: &[PathBuf], oopts: &ObserveOptions) -> Vec<BatchJob> {
     let stems = unique_stems(inputs);
     let mut jobs = Vec::new();
     for (input, stem) in inputs.iter().zip(stems) {
@@ -714,7 +753,7 @@ fn batch_jobs(inputs: &[PathBuf], oopts: &ObserveOptions) -> Vec<Job> {
             vec![None]
         };
         for view in views {
-            jobs.push(Job {
+            jobs.push(BatchJob {
                 input: input.clone(),
                 view,
                 stem: stem.clone(),
@@ -722,6 +761,36 @@ fn batch_jobs(inputs: &[PathBuf], oopts: &ObserveOptions) -> Vec<Job> {
         }
     }
     jobs
+}
+
+/// `I/N` of `--shard`: `(I, N)` with `0 ≤ I < N`.
+pub fn parse_shard(s: &str) -> Result<(usize, usize), CliError> {
+    let bad = |why: &str| CliError::BadInput(format!("invalid --shard {s:?}: {why}"));
+    let (i, n) = s
+        .split_once('/')
+        .ok_or_else(|| bad("expected I/N such as 0/4"))?;
+    let i: usize = i
+        .trim()
+        .parse()
+        .map_err(|_| bad("expected I/N such as 0/4"))?;
+    let n: usize = n
+        .trim()
+        .parse()
+        .map_err(|_| bad("expected I/N such as 0/4"))?;
+    if n == 0 || i >= n {
+        return Err(bad("expected 0 ≤ I < N"));
+    }
+    Ok((i, n))
+}
+
+/// The jobs whose index is `i` modulo `n`: shard `i` of `n`, the shards together every job
+/// exactly once.
+pub fn shard(jobs: Vec<BatchJob>, (i, n): (usize, usize)) -> Vec<BatchJob> {
+    jobs.into_iter()
+        .enumerate()
+        .filter(|(k, _)| k % n == i)
+        .map(|(_, j)| j)
+        .collect()
 }
 
 /// The worker threads for `jobs` work items: `--jobs` (default: the cores), at most the items
@@ -744,7 +813,7 @@ fn job_threads(jobs: Option<usize>, items: usize) -> Result<usize, CliError> {
 fn batch_job(
     a: &BatchArgs,
     oopts: &ObserveOptions,
-    job: &Job,
+    job: &BatchJob,
     out: &Path,
     out_opts: OutputOptions,
 ) -> Result<Vec<Report>, CliError> {
@@ -769,7 +838,7 @@ fn batch_job(
 fn run_jobs(
     a: &BatchArgs,
     oopts: &ObserveOptions,
-    jobs: &[Job],
+    jobs: &[BatchJob],
     threads: usize,
     out: &Path,
 ) -> Result<Vec<JobResult>, CliError> {
@@ -871,6 +940,10 @@ pub fn batch(a: &BatchArgs) -> Result<(), CliError> {
     // Validate the pipeline options once (and the segmenter availability).
     build_pipeline(&a.pipeline)?;
     let jobs = batch_jobs(&a.inputs, &oopts);
+    let jobs = match &a.shard {
+        Some(s) => shard(jobs, parse_shard(s)?),
+        None => jobs,
+    };
     let threads = job_threads(a.jobs, jobs.len())?;
     let staged = OutputDir::begin(&a.out)?;
     let results = run_jobs(a, &oopts, &jobs, threads, staged.path())?;

@@ -16,6 +16,7 @@
 
 use nalgebra::Point2;
 use ndarray::{Array2, ArrayView2};
+use rayon::prelude::*;
 
 /// Arc-length sampling step of [`curve_distance`], in px.
 pub const SAMPLE_STEP: f64 = 0.25;
@@ -260,25 +261,62 @@ pub fn threshold(field: &Array2<f64>, level: f64) -> Array2<bool> {
 }
 
 /// Number of foreground pixels that touch the background (or the image border) through one of
-/// their four sides: the usual "boundary pixel" count used for compression ratios.
+/// their four sides: the usual "boundary pixel" count used for compression ratios, and the
+/// `input_points` of a mask observation. Rows are counted in parallel, branch-free and
+/// vectorised.
+///
+/// ```
+/// let square = ndarray::Array2::from_shape_fn((32, 32), |(r, c)| (8..24).contains(&r) && (8..24).contains(&c));
+/// assert_eq!(neusoga_pipeline::metrics::boundary_pixel_count(square.view()), 60);
+/// ```
 pub fn boundary_pixel_count(mask: ArrayView2<bool>) -> usize {
     let (rows, cols) = mask.dim();
-    let at = |r: isize, c: isize| -> bool {
-        r >= 0
-            && c >= 0
-            && (r as usize) < rows
-            && (c as usize) < cols
-            && mask[[r as usize, c as usize]]
-    };
-    let mut n = 0;
-    for r in 0..rows as isize {
-        for c in 0..cols as isize {
-            if at(r, c) && !(at(r - 1, c) && at(r + 1, c) && at(r, c - 1) && at(r, c + 1)) {
-                n += 1;
-            }
-        }
+    if rows == 0 || cols == 0 {
+        return 0;
     }
-    n
+    let mask = mask.as_standard_layout();
+    let Some(data) = mask.as_slice() else {
+        return 0; // a standard-layout array always has its slice
+    };
+    let row = |r: usize| &data[r * cols..(r + 1) * cols];
+    let count_row = |r: usize| -> usize {
+        let cur = row(r);
+        if r == 0 || r + 1 == rows || cols < 3 {
+            // every object pixel of the first and last rows (and of 1 or 2 columns) touches the border
+            return cur.iter().filter(|&&b| b).count();
+        }
+        interior_boundary(row(r - 1), cur, row(r + 1))
+            + usize::from(cur[0])
+            + usize::from(cur[cols - 1])
+    };
+    (0..rows)
+        .into_par_iter()
+        .with_min_len(256)
+        .map(count_row)
+        .sum()
+}
+
+/// The boundary pixels of row `cur` between its first and last column, given the rows above
+/// and below: counted in blocks of 240 columns in `u8` (no overflow), so that it vectorises.
+fn interior_boundary(up: &[bool], cur: &[bool], down: &[bool]) -> usize {
+    let n = cur.len() - 2;
+    let (up, down) = (&up[1..=n], &down[1..=n]);
+    let (left, mid, right) = (&cur[..n], &cur[1..=n], &cur[2..]);
+    let mut total = 0;
+    for start in (0..n).step_by(240) {
+        let end = (start + 240).min(n);
+        let block = mid[start..end]
+            .iter()
+            .zip(&up[start..end])
+            .zip(&down[start..end])
+            .zip(&left[start..end])
+            .zip(&right[start..end]);
+        let count = block.fold(0u8, |a, ((((&m, &u), &d), &l), &r)| {
+            a + u8::from(m & !(u & d & l & r))
+        });
+        total += usize::from(count);
+    }
+    total
 }
 
 /// A line segment.
@@ -674,6 +712,33 @@ mod tests {
         let mut v = far(&ba, &bb, true);
         v.extend(far(&bb, &ba, false));
         v
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(300))]
+        /// The row-sliced count equals the definition pixel by pixel, for any size (1 × N and
+        /// N × 1 included), density and memory layout.
+        #[test]
+        fn boundary_pixel_count_is_the_definition(
+            rows in 1usize..40, cols in 1usize..90, seed in proptest::prelude::any::<u64>(),
+            density in 0u64..4,
+        ) {
+            let mut st = seed | 1;
+            let mask = Array2::from_shape_fn((rows, cols), |_| {
+                st ^= st << 13; st ^= st >> 7; st ^= st << 17;
+                st % 4 <= density
+            });
+            let on = |r: isize, c: isize| {
+                r >= 0 && c >= 0 && (r as usize) < rows && (c as usize) < cols && mask[[r as usize, c as usize]]
+            };
+            let want = (0..rows as isize)
+                .flat_map(|r| (0..cols as isize).map(move |c| (r, c)))
+                .filter(|&(r, c)| on(r, c) && !(on(r - 1, c) && on(r + 1, c) && on(r, c - 1) && on(r, c + 1)))
+                .count();
+            proptest::prop_assert_eq!(boundary_pixel_count(mask.view()), want);
+            let t = mask.t().to_owned();
+            proptest::prop_assert_eq!(boundary_pixel_count(t.t()), want);
+        }
     }
 
     proptest::proptest! {

@@ -143,6 +143,51 @@ fn batch_inputs_of_one_name_get_folders_of_their_own() {
     }
 }
 
+#[test]
+fn batch_shards_together_run_every_job_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let inputs: Vec<String> = (0..5)
+        .map(|i| {
+            let p = d.join(format!("m{i}.png"));
+            square_png(&p);
+            p.to_str().unwrap().to_string()
+        })
+        .collect();
+    let folders = |out: &std::path::Path| -> Vec<String> {
+        names(out)
+            .into_iter()
+            .filter(|n| n.ends_with("-image"))
+            .collect()
+    };
+    let mut all = Vec::new();
+    for i in 0..2 {
+        let out = d.join(format!("shard-{i}"));
+        let shard = format!("{i}/2");
+        let mut args = vec!["batch"];
+        args.extend(inputs.iter().map(String::as_str));
+        args.extend(["--shard", &shard, "--out", out.to_str().unwrap()]);
+        let o = neusoga(&args);
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        all.extend(folders(&out));
+    }
+    all.sort();
+    let want: Vec<String> = (0..5).map(|i| format!("m{i}-image")).collect();
+    assert_eq!(all, want);
+    for bad in ["2/2", "1", "a/3", "0/0"] {
+        let o = neusoga(&[
+            "batch",
+            &inputs[0],
+            "--shard",
+            bad,
+            "--out",
+            d.join("x").to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(stderr(&o).contains("invalid --shard"), "{}", stderr(&o));
+    }
+}
+
 #[cfg(unix)]
 #[test]
 fn files_get_the_umask_mode_of_any_new_file() {

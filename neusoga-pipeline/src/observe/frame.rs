@@ -42,13 +42,14 @@ impl View {
     pub const PRINCIPAL: [View; 3] = [View::Xy, View::Xz, View::Yz];
 
     /// Parses a view list: `xy`, `xz`, `yz` (also `yx`, `zx`, `zy`), `all` (the three principal
-    /// views), a direction `dx,dy,dz` such as `1,1,1`, or several of these separated by `;`
-    /// (e.g. `xy;1,1,1`).
+    /// views), a direction `dx,dy,dz` such as `1,1,1` (also written as its name, `d1,1,1`), or
+    /// several of these separated by `;` (e.g. `xy;1,1,1`).
     ///
     /// ```
     /// use neusoga_pipeline::observe::View;
     /// assert_eq!(View::parse("all").unwrap().len(), 3);
     /// assert_eq!(View::parse("1,1,1").unwrap(), vec![View::Direction([1.0, 1.0, 1.0])]);
+    /// assert_eq!(View::parse("d1,1,1").unwrap(), View::parse("1,1,1").unwrap());
     /// assert!(View::parse("0,0,0").is_err());
     /// ```
     pub fn parse(s: &str) -> Result<Vec<View>, ObserveError> {
@@ -61,6 +62,10 @@ impl View {
                 "xz" | "zx" => out.push(View::Xz),
                 "yz" | "zy" => out.push(View::Yz),
                 _ => {
+                    // a direction, also as its name `d1,1,1` ([`View::name`])
+                    let numeric =
+                        |r: &&str| r.starts_with(|c: char| c.is_ascii_digit() || "+-.".contains(c));
+                    let p = p.strip_prefix('d').filter(numeric).unwrap_or(&p);
                     let comps: Vec<&str> = p.split(',').map(str::trim).collect();
                     let nums: Option<Vec<f64>> =
                         comps.iter().map(|c| c.parse::<f64>().ok()).collect();

@@ -100,8 +100,7 @@ pub use project::{
     SplatRadii,
 };
 pub use raster::{
-    boundary_pixels, decode_image, decode_image_bytes, image_to_mask, load_mask_image,
-    load_rgb_image,
+    decode_image, decode_image_bytes, image_to_mask, load_mask_image, load_rgb_image,
 };
 
 /// One observation: a binary mask, optionally the RGB image it came from, and its frame.
@@ -128,21 +127,21 @@ pub struct Observation {
 impl Observation {
     /// An observation of `mask` alone, as [`load`] makes of a mask image: no image, the
     /// identity frame (pixel units), view `image`, and `input_points` the mask's
-    /// [`boundary_pixels`].
+    /// [`boundary_pixel_count`](crate::metrics::boundary_pixel_count).
     ///
     /// ```
     /// use ndarray::Array2;
-    /// use neusoga_pipeline::observe::{boundary_pixels, Observation};
+    /// use neusoga_pipeline::{metrics::boundary_pixel_count, observe::Observation};
     ///
     /// let square = Array2::from_shape_fn((32, 32), |(r, c)| (8..24).contains(&r) && (8..24).contains(&c));
     /// let obs = Observation::from_mask(square, "square");
     /// assert_eq!((obs.source.as_str(), obs.view.as_str()), ("square", "image"));
-    /// assert_eq!(obs.input_points, boundary_pixels(&obs.mask)); // the 60 pixels of the outline
+    /// assert_eq!(obs.input_points, boundary_pixel_count(obs.mask.view())); // the outline's 60
     /// assert_eq!(obs.input_points, 60);
     /// ```
     pub fn from_mask(mask: Array2<bool>, source: impl Into<String>) -> Self {
         Self {
-            input_points: boundary_pixels(&mask),
+            input_points: crate::metrics::boundary_pixel_count(mask.view()),
             warnings: Vec::new(),
             mask,
             image: None,

@@ -187,27 +187,3 @@ pub fn load_mask_image(path: &Path, opts: &ObserveOptions) -> Result<Array2<bool
 pub fn load_rgb_image(path: &Path, opts: &ObserveOptions) -> Result<RgbImage, ObserveError> {
     Ok(decode_image(path, opts)?.to_rgb8())
 }
-
-/// Number of boundary pixels: foreground pixels with a 4-neighbour that is background or
-/// outside the image.
-pub fn boundary_pixels(mask: &Array2<bool>) -> usize {
-    let (h, w) = mask.dim();
-    let mut n = 0;
-    for r in 0..h {
-        for c in 0..w {
-            if !mask[(r, c)] {
-                continue;
-            }
-            let edge = r == 0
-                || c == 0
-                || r + 1 == h
-                || c + 1 == w
-                || !mask[(r - 1, c)]
-                || !mask[(r + 1, c)]
-                || !mask[(r, c - 1)]
-                || !mask[(r, c + 1)];
-            n += usize::from(edge);
-        }
-    }
-    n
-}

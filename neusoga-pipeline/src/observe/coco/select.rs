@@ -6,8 +6,9 @@ use std::path::Path;
 use ndarray::Array2;
 
 use super::{AnnotationKey, CocoAnnotation, CocoFile, CocoSegmentation};
+use crate::metrics::boundary_pixel_count;
 use crate::observe::error::ObserveError;
-use crate::observe::raster::{boundary_pixels, load_rgb_image};
+use crate::observe::raster::load_rgb_image;
 use crate::observe::{CocoSelection, Frame, Instances, Observation, ObserveOptions};
 
 fn category_hint(file: &CocoFile) -> String {
@@ -298,7 +299,7 @@ fn observation(
     }
     let Some(mask) = mask else { return Ok(None) };
     if any_rle {
-        points = boundary_pixels(&mask);
+        points = boundary_pixel_count(mask.view());
     }
     Ok(Some(Observation {
         mask,
