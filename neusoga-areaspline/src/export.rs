@@ -9,7 +9,8 @@
 //! either argument crosses a knot and integrated exactly by `d + 1` Gauss–Legendre nodes per
 //! piece (the integrands are polynomials of degree `≤ 2d + 1` there). Edges whose y-range misses
 //! `(p₂ − R, p₂ + R)` are skipped (they contribute exactly 0). No dependency beyond the
-//! language's standard library; the cost is linear in the edges (no spatial index).
+//! language's standard library; the cost is linear in the edges (no spatial index). C, Python
+//! and JavaScript evaluate in f64; the shaders (GLSL, WGSL) in f32.
 //!
 //! ```
 //! use nalgebra::Point2;
@@ -24,8 +25,10 @@
 //! ```
 
 mod c;
+mod glsl;
 mod js;
 mod python;
+mod wgsl;
 
 use crate::{Composition, Model, SplineError};
 
@@ -40,15 +43,23 @@ pub enum Language {
     Python,
     /// JavaScript: an ES module exporting `value(x, y)` and `gradient(x, y)` (`[gx, gy]`).
     Js,
+    /// GLSL ES 3.00 / GLSL 3.30 (WebGL 2, OpenGL): `float neusoga_value(vec2 p)` and
+    /// `vec2 neusoga_gradient(vec2 p)`, to include in a shader; f32 (`highp`).
+    Glsl,
+    /// WGSL (WebGPU): `fn neusoga_value(p: vec2<f32>) -> f32` and
+    /// `fn neusoga_gradient(p: vec2<f32>) -> vec2<f32>`, to include in a shader module; f32.
+    Wgsl,
 }
 
 impl Language {
-    /// The language of a name: `c`, `python` (or `py`), `js` (or `javascript`).
+    /// The language of a name: `c`, `python` (or `py`), `js` (or `javascript`), `glsl`, `wgsl`.
     pub fn parse(s: &str) -> Option<Language> {
         match s {
             "c" => Some(Language::C),
             "python" | "py" => Some(Language::Python),
             "js" | "javascript" => Some(Language::Js),
+            "glsl" => Some(Language::Glsl),
+            "wgsl" => Some(Language::Wgsl),
             _ => None,
         }
     }
@@ -59,6 +70,8 @@ impl Language {
             Language::C => "c",
             Language::Python => "py",
             Language::Js => "mjs",
+            Language::Glsl => "glsl",
+            Language::Wgsl => "wgsl",
         }
     }
 
@@ -67,6 +80,8 @@ impl Language {
             Language::C => &c::CWriter,
             Language::Python => &python::PythonWriter,
             Language::Js => &js::JsWriter,
+            Language::Glsl => &glsl::GlslWriter,
+            Language::Wgsl => &wgsl::WgslWriter,
         }
     }
 }
@@ -112,8 +127,13 @@ impl ExportData {
             .flat_map(|s| s.edges())
             .map(|(a, b, w)| [a.x, a.y, b.x, b.y, w as f64])
             .collect();
-        let k = &model.kernel.b;
-        Ok(ExportData {
+        Ok(ExportData::of_kernel(&model.kernel, edges))
+    }
+
+    /// The data of `kernel` with these edges.
+    pub fn of_kernel(kernel: &crate::Kernel, edges: Vec<[f64; 5]>) -> ExportData {
+        let k = &kernel.b;
+        ExportData {
             degree: k.degree,
             h: k.h,
             radius: k.radius,
@@ -123,7 +143,7 @@ impl ExportData {
             gl_nodes: k.gl_nodes.clone(),
             gl_weights: k.gl_weights.clone(),
             edges,
-        })
+        }
     }
 }
 
@@ -139,7 +159,18 @@ pub fn export(model: &Model, language: Language) -> Result<String, SplineError> 
     Ok(language.writer().write(&ExportData::of(model)?))
 }
 
-/// A number as the shortest text that reads back to the same `f64` in C, Python and JS.
+/// The GLSL evaluator (ES 3.00 / 3.30) of `kernel` with the edges read from a texture, for
+/// editors that move control points without recompiling: `uniform sampler2D
+/// neusoga_edge_texture` holds one edge `(a.x, a.y, b.x, b.y)` per RGBA32F texel (texel `i` at
+/// `(i % width, i / width)`, multiplicity 1) and `uniform int neusoga_edge_count` their number;
+/// `neusoga_value(vec2 p)` and `neusoga_gradient(vec2 p)` as for [`Language::Glsl`]. The
+/// edges of every ring, unmerged, give the sum of the parts' fields (shared edges cancel).
+pub fn glsl_edge_texture(kernel: &crate::Kernel) -> String {
+    glsl::write_edge_texture(&ExportData::of_kernel(kernel, Vec::new()))
+}
+
+/// A number as the shortest text that reads back to the same `f64` in C, Python and JS (and
+/// is a valid float literal of GLSL and WGSL).
 pub(crate) fn num(v: f64) -> String {
     let s = format!("{v:?}");
     if s.contains('.') || s.contains('e') || s.contains("inf") || s.contains("NaN") {

@@ -113,7 +113,7 @@ pub use compose::{
     RIntersection, RUnion, SmoothDifference, SmoothIntersection, SmoothUnion, Smoothing,
 };
 pub use error::SplineError;
-pub use export::{export, CodeWriter, ExportData, Language};
+pub use export::{export, glsl_edge_texture, CodeWriter, ExportData, Language};
 pub use field::{Field, LEVEL};
 pub use frame::Frame;
 pub use grid::Grid;

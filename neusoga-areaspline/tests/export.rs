@@ -2,51 +2,13 @@
 //! Python module under `python3` and the ES module under `node`, at 10 000 random points, value
 //! and gradient to 1e-12. A test whose tool is missing says so and passes.
 
+mod export_common;
+
+use export_common::{model, points};
 use nalgebra::Point2;
-use neusoga_areaspline::{export, Field, Kernel, Language, Model, ModelPart};
+use neusoga_areaspline::{export, Field, Language, Model};
 use std::io::Write;
 use std::process::{Command, Stdio};
-
-/// A part with a hole beside a triangle, degree `d`.
-fn model(d: usize) -> Model {
-    let p = |x: f64, y: f64| Point2::new(x, y);
-    let outer: Vec<Point2<f64>> = (0..23)
-        .map(|k| {
-            let t = std::f64::consts::TAU * k as f64 / 23.0;
-            let r = 20.0 + 4.0 * (3.0 * t).sin();
-            p(30.0 + r * t.cos(), 30.0 + r * t.sin())
-        })
-        .collect();
-    let hole = vec![p(26.0, 26.0), p(26.0, 34.5), p(35.25, 34.0), p(34.0, 27.0)];
-    let tri = vec![p(60.0, 10.0), p(80.0, 10.0), p(70.0, 45.0)];
-    Model::new(
-        Kernel::from_radius(d, 2.5).unwrap(),
-        vec![
-            ModelPart {
-                id: 0,
-                rings: vec![outer, hole],
-            },
-            ModelPart {
-                id: 1,
-                rings: vec![tri],
-            },
-        ],
-    )
-}
-
-/// 10 000 points over the model and around it (a fixed xorshift sequence).
-fn points() -> Vec<(f64, f64)> {
-    let mut s: u64 = 0x9e37_79b9_7f4a_7c15;
-    let mut next = || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 11) as f64 / (1u64 << 53) as f64
-    };
-    (0..10_000)
-        .map(|_| (-5.0 + 95.0 * next(), -5.0 + 60.0 * next()))
-        .collect()
-}
 
 /// Runs `cmd` with the points on stdin (`n` then `x y` lines) and reads `value gx gy` lines.
 fn run(mut cmd: Command, pts: &[(f64, f64)]) -> Vec<[f64; 3]> {
