@@ -32,7 +32,7 @@ pub enum Command {
     /// the structure graph) and analysis.svg.
     Analyze(AnalyzeArgs),
     /// Export a saved model.json as a self-contained evaluator of G and its gradient in C,
-    /// Python or JavaScript.
+    /// Python, JavaScript, GLSL or WGSL.
     Export(ExportArgs),
     /// Compare two model.json files: descriptor distance, alignment, symmetric difference
     /// (JSON on stdout).
@@ -44,6 +44,10 @@ pub enum Command {
     /// reports.jsonl and a summary table. Every job runs; exit status 0 when all succeed, 2
     /// when every failure is bad input, 1 otherwise.
     Batch(BatchArgs),
+    /// Edit a model in the browser: serves a local page on 127.0.0.1 (the field and F = 0 drawn
+    /// live by a WebGL shader, control vertices dragged, added, deleted; undo, redo; Save writes
+    /// model.json atomically, the previous file kept as model.json.bak).
+    View(ViewArgs),
     /// Run the pipeline on built-in observations (a chair-like mesh, a lamp-like solid of
     /// revolution, a bicycle-like mask); no input files needed.
     Demo(DemoArgs),
@@ -229,6 +233,10 @@ pub enum LanguageKind {
     Python,
     /// JavaScript ES module: `value(x, y)`, `gradient(x, y)`.
     Js,
+    /// GLSL ES 3.00 / GLSL 3.30: `float neusoga_value(vec2 p)`, `vec2 neusoga_gradient(vec2 p)`.
+    Glsl,
+    /// WGSL: `fn neusoga_value(p: vec2<f32>) -> f32`, `fn neusoga_gradient(p: vec2<f32>) -> vec2<f32>`.
+    Wgsl,
 }
 
 /// `neusoga export`.
@@ -318,6 +326,18 @@ pub struct BatchArgs {
     /// Pipeline options.
     #[command(flatten)]
     pub pipeline: PipelineArgs,
+}
+
+/// `neusoga view`.
+#[derive(Debug, Clone, Args)]
+pub struct ViewArgs {
+    /// A model.json, or a `neusoga run` output folder (the observation then shows under it and
+    /// a save is measured against it).
+    #[arg(value_name = "PATH")]
+    pub path: PathBuf,
+    /// The port on 127.0.0.1 (0: any free port; the address is printed).
+    #[arg(long, value_name = "P", default_value_t = 8765)]
+    pub port: u16,
 }
 
 /// `neusoga demo`.

@@ -11,7 +11,7 @@ use crate::artifacts::{self, ArtifactError};
 use crate::cli::{
     AnalyzeArgs, BatchArgs, Cli, Command, CompareArgs, CompositionKind, DemoArgs, EvalArgs,
     ExportArgs, IndexArgs, LanguageKind, ObserveArgs, PipelineArgs, PresetKind, RunArgs,
-    SegmenterKind,
+    SegmenterKind, ViewArgs,
 };
 use crate::demo;
 use crate::observe::{
@@ -73,6 +73,7 @@ pub fn execute(cli: Cli) -> Result<(), CliError> {
         Command::Compare(a) => compare(&a),
         Command::Index(a) => index(&a),
         Command::Batch(a) => batch(&a),
+        Command::View(a) => view(&a),
         Command::Demo(a) => demo_cmd(&a),
     }
 }
@@ -495,6 +496,8 @@ pub fn export(a: &ExportArgs) -> Result<(), CliError> {
         LanguageKind::C => neusoga_areaspline::Language::C,
         LanguageKind::Python => neusoga_areaspline::Language::Python,
         LanguageKind::Js => neusoga_areaspline::Language::Js,
+        LanguageKind::Glsl => neusoga_areaspline::Language::Glsl,
+        LanguageKind::Wgsl => neusoga_areaspline::Language::Wgsl,
     };
     let code = neusoga_areaspline::export(&model, lang)
         .map_err(|e| CliError::BadInput(format!("{}: {}", a.model.display(), one_line(e))))?;
@@ -962,6 +965,22 @@ pub fn batch(a: &BatchArgs) -> Result<(), CliError> {
     } else {
         Err(CliError::Runtime(message))
     }
+}
+
+/// `neusoga view`: serves the editor until the process is stopped.
+pub fn view(a: &ViewArgs) -> Result<(), CliError> {
+    let viewer = crate::view::Viewer::open(&a.path)?;
+    let opts = crate::view::ViewOptions {
+        port: a.port,
+        ..crate::view::ViewOptions::DEFAULT
+    };
+    viewer.serve(opts, |addr| {
+        println!(
+            "neusoga view: http://{addr}/ editing {} (Ctrl+C to stop)",
+            viewer.model_path().display()
+        );
+        let _ = std::io::stdout().flush();
+    })
 }
 
 /// `neusoga demo`.

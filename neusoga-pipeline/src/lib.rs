@@ -32,6 +32,7 @@
 //!   `.npy`, `stages.png`, `model.svg`, JSON);
 //! * [`metrics`]: IoU, Hausdorff and mean boundary distance, compression;
 //! * [`demo`]: built-in observations for `neusoga demo`;
+//! * [`view`]: `neusoga view`, the browser editor of a model;
 //! * [`cli`] and [`commands`]: the `neusoga` command-line tool.
 
 pub mod applies;
@@ -49,6 +50,7 @@ pub mod pipeline;
 pub mod render;
 mod schedule;
 mod stages;
+pub mod view;
 pub mod warning;
 
 pub use pipeline::{Abstraction, Overlap, Pipeline, PipelineError, PipelineOptions, Preset};

@@ -19,6 +19,8 @@ fn export_writes_each_language_and_refuses_unions() {
     for (lang, needle) in [
         ("python", "def value(x, y):"),
         ("js", "export function value(x, y)"),
+        ("glsl", "float neusoga_value(vec2 p)"),
+        ("wgsl", "fn neusoga_value(p: vec2<f32>) -> f32"),
     ] {
         let file = tmp.path().join(format!("model.{lang}"));
         let o = neusoga(&["export", m, "--lang", lang, "--out", file.to_str().unwrap()]);
