@@ -262,39 +262,38 @@ fn f32_points() -> Vec<(f32, f32)> {
         .collect()
 }
 
+/// `fragment` (with `edges` for the edge-texture variant) evaluated in the browser at the 10 000
+/// points agrees with the Rust evaluation of `m` to 1e-4 in value and gradient.
+fn assert_agrees(browser: &PathBuf, name: &str, m: &Model, fragment: &str, edges: &[[f32; 4]]) {
+    let pts = f32_points();
+    let got = run_in_browser(browser, fragment, &pts, edges);
+    let (dv, dg) = worst(m, &got, &pts);
+    eprintln!("{name}: largest difference value {dv:e}, gradient {dg:e}");
+    assert!(
+        dv <= 1e-4 && dg <= 1e-4,
+        "{name}: value {dv:e}, gradient {dg:e}"
+    );
+}
+
 #[test]
 fn glsl_agrees_with_rust_in_chromium() {
     let Some(browser) = chromium() else { return };
-    let pts = f32_points();
     for (name, m) in [
         ("degree 1", model(1)),
         ("degree 3", model(3)),
         ("star 500", star(500)),
     ] {
         let fragment = glsl_fragment(&export(&m, Language::Glsl).unwrap());
-        let got = run_in_browser(&browser, &fragment, &pts, &[]);
-        let (dv, dg) = worst(&m, &got, &pts);
-        eprintln!("{name}: largest difference value {dv:e}, gradient {dg:e}");
-        assert!(
-            dv <= 1e-4 && dg <= 1e-4,
-            "{name}: value {dv:e}, gradient {dg:e}"
-        );
+        assert_agrees(&browser, name, &m, &fragment, &[]);
     }
 }
 
 #[test]
 fn wgsl_agrees_with_rust_in_chromium() {
     let Some(browser) = chromium() else { return };
-    let pts = f32_points();
     for (name, m) in [("degree 2", model(2)), ("degree 5", model(5))] {
         let fragment = wgsl_to_glsl_es(&wgsl_module(&export(&m, Language::Wgsl).unwrap()));
-        let got = run_in_browser(&browser, &fragment, &pts, &[]);
-        let (dv, dg) = worst(&m, &got, &pts);
-        eprintln!("{name}: largest difference value {dv:e}, gradient {dg:e}");
-        assert!(
-            dv <= 1e-4 && dg <= 1e-4,
-            "{name}: value {dv:e}, gradient {dg:e}"
-        );
+        assert_agrees(&browser, name, &m, &fragment, &[]);
     }
 }
 
@@ -314,15 +313,14 @@ fn ring_edges(m: &Model) -> Vec<[f32; 4]> {
 #[test]
 fn edge_texture_glsl_agrees_with_rust_in_chromium() {
     let Some(browser) = chromium() else { return };
-    let pts = f32_points();
     for (name, m) in [("degree 3", model(3)), ("star 500", star(500))] {
         let fragment = glsl_fragment(&neusoga_areaspline::glsl_edge_texture(&m.kernel));
-        let got = run_in_browser(&browser, &fragment, &pts, &ring_edges(&m));
-        let (dv, dg) = worst(&m, &got, &pts);
-        eprintln!("{name} (edge texture): largest difference value {dv:e}, gradient {dg:e}");
-        assert!(
-            dv <= 1e-4 && dg <= 1e-4,
-            "{name}: value {dv:e}, gradient {dg:e}"
+        assert_agrees(
+            &browser,
+            &format!("{name} (edge texture)"),
+            &m,
+            &fragment,
+            &ring_edges(&m),
         );
     }
 }
