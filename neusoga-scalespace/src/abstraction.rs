@@ -5,7 +5,8 @@ use ndarray::ArrayView2;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{check_nonneg, check_positive, GeomError};
-use crate::refine::{settle, Curve, CurveSource};
+use crate::fewest::Simplification;
+use crate::refine::{settle, Curve, CurveSource, Simplify};
 use crate::smooth::{fuse, resample_closed, Fusion, FusionOptions};
 use crate::trace::{trace_up_to, Connectivity, Contour, TraceOptions};
 use crate::{Ring, Rings};
@@ -26,8 +27,14 @@ pub struct GeometryOptions {
     /// The coarse/fine fusion (σ_c = 6, σ_f = 1.5, τ = 2, σ_w = 3 by default). Default:
     /// [`FusionOptions::DEFAULT`].
     pub fusion: FusionOptions,
-    /// ε_DP: Douglas–Peucker tolerance, px. Default: 0.8.
+    /// ε_DP: the simplification's tolerance, px: every dropped sample of a base curve lies
+    /// within it of the control segment that replaces it. Default: 0.8.
     pub dp_tolerance: f64,
+    /// How control polygons are simplified from their base curves under `dp_tolerance`: the
+    /// paper's Douglas–Peucker, or the fewest vertices (the pipeline's error-bounded mode).
+    /// Default: [`Simplification::DouglasPeucker`].
+    #[serde(default)]
+    pub simplification: Simplification,
     /// Traced rings with a perimeter below this are dropped (and reported), px (a 2×2 block
     /// has perimeter 6.83, a single pixel 2.83). Default: 6.0.
     pub min_ring_length: f64,
@@ -82,6 +89,7 @@ impl GeometryOptions {
         resample_spacing: 1.0,
         fusion: FusionOptions::DEFAULT,
         dp_tolerance: 0.8,
+        simplification: Simplification::DouglasPeucker,
         min_ring_length: 6.0,
         min_ring_area: 2.0,
         prevent_crossings: true,
@@ -90,6 +98,14 @@ impl GeometryOptions {
         min_area_ratio: 0.0,
         max_rings: None,
     };
+
+    /// The simplification that stage G settles the curves with: method and tolerance.
+    pub(crate) fn simplify(&self) -> Simplify {
+        Simplify {
+            method: self.simplification,
+            tolerance: self.dp_tolerance,
+        }
+    }
 
     /// Sets [`GeometryOptions::max_rings`].
     pub fn with_max_rings(mut self, value: Option<usize>) -> Self {
@@ -118,6 +134,12 @@ impl GeometryOptions {
     /// Sets [`GeometryOptions::dp_tolerance`].
     pub fn with_dp_tolerance(mut self, value: f64) -> Self {
         self.dp_tolerance = value;
+        self
+    }
+
+    /// Sets [`GeometryOptions::simplification`].
+    pub fn with_simplification(mut self, value: Simplification) -> Self {
+        self.simplification = value;
         self
     }
 
@@ -520,7 +542,7 @@ fn simplify_rings(
             }
         })
         .collect();
-    settle(&mut curves, opts.dp_tolerance, opts.prevent_crossings);
+    settle(&mut curves, opts.simplify(), opts.prevent_crossings);
     // ring index of each kept contour, for parent links
     let mut ring_of = vec![None; contours.len()];
     for (k, &ci) in kept.iter().enumerate() {

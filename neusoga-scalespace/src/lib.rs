@@ -21,12 +21,14 @@
 //! | periodic Gaussian smoothing | [`smooth_closed`] (direct or FFT, same result) | σ in samples |
 //! | coarse/fine fusion | [`fuse`], [`FusionOptions`] | σ_c 6, σ_f 1.5, τ 2, σ_w 3 |
 //! | closed-ring Douglas–Peucker | [`simplify_closed`] | ε_DP 0.8 px |
+//! | or the fewest vertices under ε_DP | [`fewest_closed`], [`Simplification`] | Douglas–Peucker |
 //! | all of it for a mask | [`abstract_mask`], [`GeometryOptions`] | the above |
 //! | the last step again with other simplification options | [`refit`] | — |
 //! | all of it for a partition | [`abstract_partition`] | the above |
 //!
 //! ## Tolerances
-//! Douglas–Peucker keeps every dropped sample within `dp_tolerance` of its replacing segment.
+//! Douglas–Peucker and the fewest-vertex simplification keep every dropped sample within
+//! `dp_tolerance` of its replacing segment.
 //! The hybrid curve differs from the fine one by `(1 − W) ε ≤ ε`, which is at most `τ` where the
 //! detail mask is off, so the control polygon's deviation from the fine contour is typically
 //! below `τ + ε_DP`; [`RingReport::max_deviation`] reports the measured value per ring.
@@ -42,6 +44,7 @@
 
 mod abstraction;
 mod error;
+mod fewest;
 mod intersect;
 mod partition;
 mod refine;
@@ -53,6 +56,7 @@ pub use abstraction::{
     abstract_mask, refit, DropReason, DroppedRing, GeometryOptions, MaskGeometry, RingReport,
 };
 pub use error::GeomError;
+pub use fewest::{fewest_closed, fewest_open, Simplification, SCAN_LIMIT};
 pub use partition::{
     abstract_partition, abstract_partition_within, trace_partition, Arc, ArcReport,
     BoundaryNetwork, PartitionGeometry, PartitionRing,

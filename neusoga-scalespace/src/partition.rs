@@ -474,7 +474,7 @@ fn simplify_network(
             });
         }
     }
-    settle(&mut curves, opts.dp_tolerance, opts.prevent_crossings);
+    settle(&mut curves, opts.simplify(), opts.prevent_crossings);
     let mut arcs = Vec::with_capacity(n);
     let mut arc_reports = Vec::with_capacity(n);
     let mut devs = vec![0.0; n];

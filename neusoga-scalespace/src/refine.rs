@@ -4,6 +4,7 @@
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 
+use crate::fewest::{fewest_closed_mask, fewest_open_mask, Simplification};
 use crate::intersect::{conflicts, Poly};
 use crate::simplify::{farthest, segment_distance_sq, simplify_closed_mask, simplify_open_mask};
 
@@ -45,6 +46,13 @@ fn collinear_free(pts: &[Point2<f64>], closed: bool) -> Vec<bool> {
     keep
 }
 
+/// How [`settle`] simplifies: the method and its tolerance, px.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Simplify {
+    pub method: Simplification,
+    pub tolerance: f64,
+}
+
 /// One curve to simplify, with its candidate bases in order of preference.
 pub(crate) struct Curve {
     /// Candidates (hybrid, fine, traced), all of the same kind (closed or open).
@@ -78,14 +86,15 @@ impl Curve {
         let a = crate::signed_area(pts);
         a * self.sign as f64 > 0.0 && a.abs() >= self.min_area
     }
-    /// Douglas–Peucker on the current base.
-    fn simplify(&mut self, tolerance: f64) {
-        self.keep = if self.exact {
-            collinear_free(self.base(), self.closed)
-        } else if self.closed {
-            simplify_closed_mask(self.base(), tolerance)
-        } else {
-            simplify_open_mask(self.base(), tolerance)
+    /// The simplification of the current base.
+    fn simplify(&mut self, method: Simplify) {
+        let (b, tol) = (self.base(), method.tolerance);
+        self.keep = match (self.exact, self.closed, method.method) {
+            (true, _, _) => collinear_free(b, self.closed),
+            (false, true, Simplification::DouglasPeucker) => simplify_closed_mask(b, tol),
+            (false, false, Simplification::DouglasPeucker) => simplify_open_mask(b, tol),
+            (false, true, Simplification::FewestVertices) => fewest_closed_mask(b, tol),
+            (false, false, Simplification::FewestVertices) => fewest_open_mask(b, tol),
         };
     }
     pub(crate) fn kept(&self) -> Vec<usize> {
@@ -207,14 +216,14 @@ impl Curve {
     }
 }
 
-/// Simplifies every curve (Douglas–Peucker on its base) and, with `prevent_crossings`, makes the
+/// Simplifies every curve (its base, by `method`) and, with `prevent_crossings`, makes the
 /// control polygons simple, correctly oriented and pairwise non-crossing.
 ///
 /// The work is lazy: a base (hybrid, then fine, then traced curve) is only checked against other
 /// bases once its control polygon is involved in a conflict, so the dense curves of rings that
 /// never come close to each other are never compared.
 /// 1. Every curve whose base has the wrong orientation or collapsed falls back a level (O(n)).
-/// 2. Douglas–Peucker on every base.
+/// 2. `method` on every base.
 /// 3. Repeat until no conflict is left: collapsed or flipped control polygons split every
 ///    segment; otherwise the conflicting control segments are found; curves involved for the
 ///    first time have their bases checked against the bases of every curve checked so far, and
@@ -224,7 +233,7 @@ impl Curve {
 /// Terminates: every round either falls back a level or keeps a new vertex, both bounded. The
 /// last level (the traced curve) is simple and disjoint from the other traced curves, so the
 /// splitting converges to a conflict-free result.
-pub(crate) fn settle(curves: &mut [Curve], tolerance: f64, prevent_crossings: bool) {
+pub(crate) fn settle(curves: &mut [Curve], method: Simplify, prevent_crossings: bool) {
     if prevent_crossings {
         for c in curves.iter_mut() {
             while !c.last_level() && !c.area_ok(c.base()) {
@@ -235,11 +244,11 @@ pub(crate) fn settle(curves: &mut [Curve], tolerance: f64, prevent_crossings: bo
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
-        curves.par_iter_mut().for_each(|c| c.simplify(tolerance));
+        curves.par_iter_mut().for_each(|c| c.simplify(method));
     }
     #[cfg(not(feature = "parallel"))]
     for c in curves.iter_mut() {
-        c.simplify(tolerance);
+        c.simplify(method);
     }
     // Traced contours (mid-edge rings, [`crate::trace`]) never touch or cross, also without
     // their collinear points: when every curve is one, nothing can conflict.
@@ -284,7 +293,7 @@ pub(crate) fn settle(curves: &mut [Curve], tolerance: f64, prevent_crossings: bo
                     }
                 }
             }
-            if checked_list.len() > before && check_bases(curves, &checked_list, tolerance) {
+            if checked_list.len() > before && check_bases(curves, &checked_list, method) {
                 // some base fell back: recompute the control polygons first
                 continue;
             }
@@ -305,7 +314,7 @@ pub(crate) fn settle(curves: &mut [Curve], tolerance: f64, prevent_crossings: bo
 /// Checks the bases of the curves in `set` against each other (and themselves); every curve
 /// whose base conflicts falls back a level and is simplified again, until the bases of `set` are
 /// conflict-free or at their last level. Returns whether any curve fell back.
-fn check_bases(curves: &mut [Curve], set: &[usize], tolerance: f64) -> bool {
+fn check_bases(curves: &mut [Curve], set: &[usize], method: Simplify) -> bool {
     let mut fell_back = false;
     loop {
         let views: Vec<Poly<'_>> = set
@@ -325,7 +334,7 @@ fn check_bases(curves: &mut [Curve], set: &[usize], tolerance: f64) -> bool {
             let c = &mut curves[set[k]];
             if *b && !c.last_level() {
                 c.level += 1;
-                c.simplify(tolerance);
+                c.simplify(method);
                 changed = true;
             }
         }

@@ -60,6 +60,20 @@ pub(crate) fn farthest(pts: &[Point2<f64>], lo: usize, hi: usize) -> Option<(usi
     Some(best)
 }
 
+/// Of the farthest point of `lo..mid` from its chord and that of `mid..hi` from its chord
+/// (positions modulo `n`, as [`farthest`]), the farther one's position (the first on ties).
+pub(crate) fn farthest_of_two(
+    pts: &[Point2<f64>],
+    lo: usize,
+    mid: usize,
+    hi: usize,
+) -> Option<usize> {
+    match (farthest(pts, lo, mid), farthest(pts, mid, hi)) {
+        (Some(x), Some(y)) => Some(if y.1 > x.1 { y.0 } else { x.0 }),
+        (x, y) => x.or(y).map(|(i, _)| i),
+    }
+}
+
 /// Classic DP on positions `lo..=hi` (modulo `n`) marking kept positions in `keep` (indexed by
 /// position modulo `n`).
 fn dp(pts: &[Point2<f64>], lo: usize, hi: usize, tol2: f64, keep: &mut [bool]) {
@@ -133,13 +147,7 @@ pub(crate) fn simplify_closed_mask(ring: &[Point2<f64>], tolerance: f64) -> Vec<
     dp(ring, bb, a + n, tol2, &mut keep);
     // at least a triangle
     if keep.iter().filter(|&&k| k).count() < 3 {
-        let c1 = farthest(ring, a, bb);
-        let c2 = farthest(ring, bb, a + n);
-        let pick = match (c1, c2) {
-            (Some(x), Some(y)) => Some(if y.1 > x.1 { y } else { x }),
-            (x, y) => x.or(y),
-        };
-        if let Some((i, _)) = pick {
+        if let Some(i) = farthest_of_two(ring, a, bb, a + n) {
             keep[i % n] = true;
         }
     }
@@ -167,13 +175,7 @@ pub(crate) fn simplify_open_mask(arc: &[Point2<f64>], tolerance: f64) -> Vec<boo
             dp(arc, 0, f, tol2, &mut keep);
             dp(arc, f, n - 1, tol2, &mut keep);
             if keep.iter().filter(|&&k| k).count() < 4 {
-                let c1 = farthest(arc, 0, f);
-                let c2 = farthest(arc, f, n - 1);
-                let pick = match (c1, c2) {
-                    (Some(x), Some(y)) => Some(if y.1 > x.1 { y } else { x }),
-                    (x, y) => x.or(y),
-                };
-                if let Some((i, _)) = pick {
+                if let Some(i) = farthest_of_two(arc, 0, f, n - 1) {
                     keep[i] = true;
                 }
             }
