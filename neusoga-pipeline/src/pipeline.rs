@@ -11,7 +11,9 @@
 //!
 //! * [`Preset::ErrorBounded`] (default): the user gives a maximum boundary error `E` in px
 //!   ([`PipelineOptions::max_error`], default 1.0). Then τ = `TAU_FACTOR`·E,
-//!   ε_DP = `DP_FACTOR`·E, and the kernel radius R is the largest radius whose corner
+//!   ε_DP = `DP_FACTOR`·E is the tolerance of the control polygons, which have the fewest
+//!   vertices under it ([`neusoga_scalespace::Simplification::FewestVertices`], per ring and
+//!   per shared arc), and the kernel radius R is the largest radius whose corner
 //!   rounding (≈ `corner_cut(d)`·h at a right angle, R = (d+1)h/2) stays within
 //!   `CORNER_FACTOR`·E, bounded by the smallest structural core radius (so thin parts survive)
 //!   and at least [`PipelineOptions::min_radius`]. σ_c and σ_w keep the paper's values scaled
@@ -24,7 +26,7 @@
 //!   at least `MIN_AREA_RATIO` of its traced ring's area (small rings that smoothing shrinks
 //!   fall back to less smoothed curves).
 //! * [`Preset::Paper`]: the paper's σ_c = 6, σ_f = 1.5, σ_w = 3 scaled by size / 512, τ = 2,
-//!   ε_DP = 0.8 px; the kernel radius by the same rule with E = 1 px.
+//!   Douglas–Peucker at ε_DP = 0.8 px; the kernel radius by the same rule with E = 1 px.
 //!
 //! After synthesis the Betti numbers of `{G ≥ 1/2}` (computed with
 //! [`neusoga_areaspline::AreaSpline::sample_mask`], which evaluates G only near the control
@@ -38,7 +40,10 @@
 //! thinner than the kernel, which G smooths away without changing the Betti numbers, makes the
 //! search go on to smaller radii (it finds lost parts; it does not enforce E itself, which
 //! stage G's fit may exceed by a fraction of a pixel on thin strokes, where smaller radii would
-//! not help). If even the floor loses features, stage G is rerun with every ring keeping its
+//! not help). If even the floor loses features with the fewest-vertex polygons, the search is
+//! repeated with Douglas–Peucker's polygons at the same tolerance (stage G's last step redone,
+//! [`neusoga_scalespace::refit`]); the report's kernel reason says so. If that fails too,
+//! stage G is rerun with every ring keeping its
 //! traced contour (exactly collinear points removed: the same polygon, whose pixel centres stay
 //! inside at R ≤ 1/2 px) and the search repeated; otherwise (or if that fails too) the floor is
 //! kept and the losses are reported. The report says which radii were tried, which was chosen
@@ -288,6 +293,7 @@ impl Pipeline {
             geometry,
             tried,
             traced,
+            douglas_peucker,
             refit_ms,
         } = chosen(symbol::symbol(&inputs, geometry, first)?, &mut params)?;
         // the fallback's stage G counts as geometry, its syntheses as symbol
@@ -295,7 +301,7 @@ impl Pipeline {
         timings.symbol = ms(t) - refit_ms + first_ms;
 
         let field = field_raster(options, &model, &grid, &mut timings)?;
-        let kernel_choice = plan.choice(options, &kernel, tried, traced);
+        let kernel_choice = plan.choice(options, &kernel, tried, (traced, douglas_peucker));
         let measured = Measured {
             obs,
             topology: &topology,
@@ -370,6 +376,7 @@ struct Chosen {
     geometry: Geometry,
     tried: Vec<f64>,
     traced: Option<TracedFallback>,
+    douglas_peucker: bool,
     refit_ms: f64,
 }
 
@@ -382,6 +389,7 @@ fn chosen(symbol: Symbol, params: &mut Parameters) -> Result<Chosen, PipelineErr
         traced_options,
         tried,
         traced,
+        douglas_peucker,
         refit_ms,
     } = symbol;
     if let Some(g) = traced_options {
@@ -405,6 +413,7 @@ fn chosen(symbol: Symbol, params: &mut Parameters) -> Result<Chosen, PipelineErr
         geometry,
         tried,
         traced,
+        douglas_peucker,
         refit_ms,
     })
 }

@@ -1,6 +1,6 @@
 //! [`PipelineOptions`], the presets, and the geometry [`Parameters`] they give an observation.
 
-use neusoga_scalespace::GeometryOptions;
+use neusoga_scalespace::{GeometryOptions, Simplification};
 use serde::Serialize;
 
 use super::PipelineError;
@@ -329,6 +329,7 @@ impl Parameters {
                 g.fusion.sigma_fine = g.fusion.sigma_fine.min(SIGMA_FINE_FACTOR * o.max_error);
                 g.fusion.tau = TAU_FACTOR * o.max_error;
                 g.dp_tolerance = DP_FACTOR * o.max_error;
+                g.simplification = Simplification::FewestVertices;
                 // Keep every ring down to a single pixel (perimeter 2.83, area 0.5): the Betti
                 // check then lowers R until such small holes and specks survive.
                 g.min_ring_length = MIN_RING_LENGTH;
@@ -367,5 +368,31 @@ pub(crate) fn short_number(x: f64) -> String {
         format!("{x:e}")
     } else {
         x.to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Parameters, PipelineOptions, Preset, DP_FACTOR};
+    use neusoga_scalespace::Simplification;
+
+    #[test]
+    fn the_error_bounded_mode_has_the_fewest_vertices_and_the_paper_douglas_peucker() {
+        let bounded = Parameters::new(&PipelineOptions::default().with_max_error(2.0), 512, 512);
+        assert_eq!(
+            bounded.geometry.simplification,
+            Simplification::FewestVertices
+        );
+        assert_eq!(bounded.geometry.dp_tolerance, DP_FACTOR * 2.0);
+        let paper = Parameters::new(
+            &PipelineOptions::default().with_preset(Preset::Paper),
+            512,
+            512,
+        );
+        assert_eq!(
+            paper.geometry.simplification,
+            Simplification::DouglasPeucker
+        );
+        assert_eq!(paper.geometry.dp_tolerance, 0.8);
     }
 }

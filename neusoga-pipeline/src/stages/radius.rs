@@ -144,6 +144,9 @@ pub struct KernelReason {
     pub search: Option<SearchSummary>,
     /// The traced fallback, when it was taken.
     pub traced: Option<TracedFallback>,
+    /// Whether the fewest-vertex control polygons failed the check at every radius and
+    /// Douglas–Peucker's, at the same tolerance, were taken.
+    pub douglas_peucker: bool,
 }
 
 impl fmt::Display for KernelReason {
@@ -151,6 +154,9 @@ impl fmt::Display for KernelReason {
         write!(f, "{}", self.origin)?;
         if let Some(s) = &self.search {
             write!(f, "; {s}")?;
+        }
+        if self.douglas_peucker {
+            f.write_str("; the fewest-vertex control polygons fail the check at every radius, so Douglas–Peucker's polygons at the same tolerance are used")?;
         }
         if let Some(t) = &self.traced {
             f.write_str(if t.polygons_failed {
@@ -432,13 +438,13 @@ impl RadiusPlan {
     }
 
     /// The kernel chosen, with the radii `tried` and why (`traced`: the traced fallback, when
-    /// it was taken).
+    /// it was taken; `douglas_peucker`: whether Douglas–Peucker's polygons were).
     pub(crate) fn choice(
         &self,
         options: &PipelineOptions,
         kernel: &Kernel,
         tried: Vec<f64>,
-        traced: Option<TracedFallback>,
+        (traced, douglas_peucker): (Option<TracedFallback>, bool),
     ) -> KernelChoice {
         KernelChoice {
             degree: kernel.degree(),
@@ -452,6 +458,7 @@ impl RadiusPlan {
                 origin: self.origin,
                 search: self.summary(options, tried.len(), kernel.radius()),
                 traced,
+                douglas_peucker,
             },
             tried,
         }

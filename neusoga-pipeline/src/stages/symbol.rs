@@ -1,13 +1,14 @@
 //! Stage S as a whole: the Betti check's radius search over the fitted control polygons and,
-//! in the error-bounded mode when no radius keeps the topology with them, over the traced
-//! contours (every ring kept as traced: the same polygon, whose pixel centres stay inside at
-//! R ≤ 1/2 px).
+//! in the error-bounded mode when no radius keeps the topology with them, over Douglas–Peucker's
+//! polygons at the same tolerance (when the fitted ones have the fewest vertices), then over the
+//! traced contours (every ring kept as traced: the same polygon, whose pixel centres stay inside
+//! at R ≤ 1/2 px).
 
 use std::time::Instant;
 
 use neusoga_areaspline::Grid;
 use neusoga_percept::Segmentation;
-use neusoga_scalespace::GeometryOptions;
+use neusoga_scalespace::{GeometryOptions, Simplification};
 use neusoga_topo::Topology;
 
 use super::geometry::{refit_traced, Geometry};
@@ -52,6 +53,8 @@ pub(crate) struct Symbol {
     pub(crate) tried: Vec<f64>,
     /// Why the traced contours were taken, when they were.
     pub(crate) traced: Option<TracedFallback>,
+    /// Whether Douglas–Peucker's control polygons replaced the fewest-vertex ones.
+    pub(crate) douglas_peucker: bool,
     /// The time of the traced geometry, ms (it counts as stage G).
     pub(crate) refit_ms: f64,
 }
@@ -87,8 +90,25 @@ pub(crate) fn symbol(
             traced_options: None,
             tried,
             traced: None,
+            douglas_peucker: false,
             refit_ms: 0.0,
         });
+    }
+    let mut refit_ms = 0.0;
+    if inputs.geometry_options.simplification == Simplification::FewestVertices {
+        let (by_dp, ms) = douglas_peucker(inputs, &geometry, &fitted, &mut tried)?;
+        refit_ms += ms;
+        if let Some((synthesis, dp_geometry, dp_options)) = by_dp {
+            return Ok(Symbol {
+                synthesis,
+                geometry: dp_geometry,
+                traced_options: Some(dp_options),
+                tried,
+                traced: None,
+                douglas_peucker: true,
+                refit_ms,
+            });
+        }
     }
 
     let t = Instant::now();
@@ -101,7 +121,7 @@ pub(crate) fn symbol(
         o.overlap,
         obs.mask.dim(),
     )?;
-    let refit_ms = ms(t);
+    refit_ms += ms(t);
     // Traced contours reproduce every pixel-scale hole, which fills once R exceeds about the
     // hole's radius (a one-pixel hole: void radius 1, kept up to R ≈ 1.1): their search starts
     // at most at the smallest void radius.
@@ -146,6 +166,7 @@ pub(crate) fn symbol(
                 polygons_failed: gave_up,
                 start,
             }),
+            douglas_peucker: false,
             refit_ms,
         });
     }
@@ -163,6 +184,46 @@ pub(crate) fn symbol(
         traced_options: None,
         tried,
         traced: None,
+        douglas_peucker: false,
         refit_ms,
     })
+}
+
+/// A synthesis, its geometry and stage G's options.
+type Refitted = (Synthesis, Geometry, GeometryOptions);
+
+/// The radius search again with Douglas–Peucker's control polygons at the same tolerance (the
+/// fewest-vertex ones failed at every radius): the passing synthesis, if any, and the time of
+/// the refit, ms (it counts as stage G).
+fn douglas_peucker(
+    inputs: &SymbolInputs<'_>,
+    geometry: &Geometry,
+    fitted: &Synthesiser<'_>,
+    tried: &mut Vec<f64>,
+) -> Result<(Option<Refitted>, f64), PipelineError> {
+    let (o, obs) = (inputs.options, inputs.obs);
+    let t = Instant::now();
+    let dp_options = GeometryOptions {
+        simplification: Simplification::DouglasPeucker,
+        ..*inputs.geometry_options
+    };
+    let dp = refit_traced(
+        geometry,
+        inputs.segmentation,
+        (inputs.geometry_options, &dp_options),
+        o.overlap,
+        obs.mask.dim(),
+    )?;
+    let refit_ms = ms(t);
+    let observed = (inputs.topology.betti, inputs.topology.connectivity);
+    let check = Check::new(o, obs, observed, &dp.parts);
+    let synthesiser = Synthesiser {
+        part_rings: &dp.rings,
+        ..*fitted
+    };
+    let (found, _) = inputs
+        .plan
+        .search(true)
+        .run(&synthesiser, &check, tried, None)?;
+    Ok((found.passes.then_some((found, dp, dp_options)), refit_ms))
 }
