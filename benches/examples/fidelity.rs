@@ -18,27 +18,11 @@
 //! `potrace` binary on `PATH` for the potrace rows; skips with a message when the data folder
 //! is absent). Not part of the tests: results go to `docs/performance.md`.
 
-use nalgebra::Point2;
-use ndarray::Array2;
+use neusoga_benches::fidelity::{self, coco_largest, have_potrace, modelnet, ours, Score};
 use neusoga_benches::median;
-use neusoga_pipeline::metrics;
-use neusoga_pipeline::observe::{
-    self, CocoSelection, Instances, Observation, ObserveOptions, View,
-};
+use neusoga_pipeline::observe::Observation;
 use neusoga_pipeline::{Pipeline, PipelineOptions, Preset};
-use neusoga_topo::{betti_numbers, Connectivity};
-use std::path::{Path, PathBuf};
-use std::process::Command;
-
-/// One method's result on one observation.
-#[derive(Clone, Copy)]
-struct Score {
-    iou: f64,
-    hausdorff: f64,
-    mean: f64,
-    points: usize,
-    betti_kept: bool,
-}
+use std::path::PathBuf;
 
 /// The scores of one method on one dataset.
 #[derive(Default)]
@@ -68,20 +52,6 @@ impl Column {
     }
 }
 
-/// The pipeline with `options` on `obs`.
-fn ours(obs: &Observation, options: &PipelineOptions) -> Option<Score> {
-    let mut p = Pipeline::new(options.clone());
-    let a = p.run(obs).ok()?;
-    let m = a.metrics?;
-    Some(Score {
-        iou: m.iou,
-        hausdorff: m.distance.map_or(f64::INFINITY, |d| d.hausdorff),
-        mean: m.distance.map_or(f64::INFINITY, |d| d.mean),
-        points: m.control_points,
-        betti_kept: m.betti_model == m.betti_observation,
-    })
-}
-
 /// The paper preset with Douglas–Peucker tolerance `dp` px (σ's scaled as the preset does).
 fn paper_with_dp(obs: &Observation, dp: f64) -> Option<Score> {
     let base = PipelineOptions {
@@ -100,146 +70,6 @@ fn paper_with_dp(obs: &Observation, dp: f64) -> Option<Score> {
     )
 }
 
-/// `mask` as a plain PBM (1 = black = object).
-fn write_pbm(mask: &Array2<bool>, path: &Path) -> std::io::Result<()> {
-    let (rows, cols) = mask.dim();
-    let mut s = format!("P1\n{cols} {rows}\n");
-    for r in 0..rows {
-        for c in 0..cols {
-            s.push(if mask[[r, c]] { '1' } else { '0' });
-            s.push(if c + 1 == cols { '\n' } else { ' ' });
-        }
-    }
-    std::fs::write(path, s)
-}
-
-/// The rings of potrace's GeoJSON output, in y-down pixel coordinates.
-fn geojson_rings(text: &str, rows: usize) -> Option<Vec<Vec<Point2<f64>>>> {
-    let v: serde_json::Value = serde_json::from_str(text).ok()?;
-    let mut rings = Vec::new();
-    let mut push_polygon = |poly: &serde_json::Value| -> Option<()> {
-        for ring in poly.as_array()? {
-            let pts: Vec<Point2<f64>> = ring
-                .as_array()?
-                .iter()
-                .filter_map(|p| {
-                    let p = p.as_array()?;
-                    Some(Point2::new(p[0].as_f64()?, rows as f64 - p[1].as_f64()?))
-                })
-                .collect();
-            if pts.len() >= 3 {
-                rings.push(pts);
-            }
-        }
-        Some(())
-    };
-    for f in v["features"].as_array()? {
-        let g = &f["geometry"];
-        match g["type"].as_str()? {
-            "Polygon" => push_polygon(&g["coordinates"])?,
-            "MultiPolygon" => {
-                for poly in g["coordinates"].as_array()? {
-                    push_polygon(poly)?;
-                }
-            }
-            _ => {}
-        }
-    }
-    Some(rings)
-}
-
-/// Coordinate pairs in the path data of potrace's SVG output.
-fn svg_points(svg: &str) -> usize {
-    let mut n = 0;
-    for part in svg.split(" d=\"").skip(1) {
-        let d = part.split('"').next().unwrap_or("");
-        n += d
-            .split(|c: char| c.is_ascii_alphabetic() || c.is_whitespace())
-            .filter(|t| !t.is_empty())
-            .count();
-    }
-    n / 2
-}
-
-/// potrace (CLI, defaults) on `obs`.
-fn potrace(obs: &Observation, dir: &Path) -> Option<Score> {
-    let (rows, cols) = obs.mask.dim();
-    let pbm = dir.join("in.pbm");
-    write_pbm(&obs.mask, &pbm).ok()?;
-    let geo = Command::new("potrace")
-        .args(["-b", "geojson", "-u", "100", "-o", "-"])
-        .arg(&pbm)
-        .output()
-        .ok()?;
-    let svg = Command::new("potrace")
-        .args(["-s", "-q", "-o", "-"])
-        .arg(&pbm)
-        .output()
-        .ok()?;
-    if !geo.status.success() || !svg.status.success() {
-        return None;
-    }
-    let rings = geojson_rings(&String::from_utf8_lossy(&geo.stdout), rows)?;
-    let raster = neusoga_areaspline::rings_mask(&rings, rows, cols);
-    let d = metrics::curve_distance(obs.mask.view(), &rings);
-    let conn = Connectivity::Eight;
-    Some(Score {
-        iou: metrics::iou(obs.mask.view(), raster.view()),
-        hausdorff: d.hausdorff,
-        mean: d.mean,
-        points: svg_points(&String::from_utf8_lossy(&svg.stdout)),
-        betti_kept: betti_numbers(raster.view(), conn) == betti_numbers(obs.mask.view(), conn),
-    })
-}
-
-fn modelnet(data: &Path) -> Vec<Observation> {
-    let files = neusoga_benches::data::modelnet_files(data);
-    let opts = ObserveOptions {
-        resolution: 512,
-        views: vec![
-            View::Xy,
-            View::Xz,
-            View::Yz,
-            View::Direction([1.0, 1.0, 1.0]),
-        ],
-        ..ObserveOptions::default()
-    };
-    files
-        .iter()
-        .filter_map(|f| observe::load(f, &opts).ok())
-        .flatten()
-        .collect()
-}
-
-fn coco(data: &Path) -> Vec<Observation> {
-    let path = data.join("coco/COCO-MINI/instances_val2017.json");
-    let Ok(text) = std::fs::read_to_string(&path) else {
-        return Vec::new();
-    };
-    let Ok(v) = serde_json::from_str::<serde_json::Value>(&text) else {
-        return Vec::new();
-    };
-    let mut ids: Vec<u64> = v["images"]
-        .as_array()
-        .map(|a| a.iter().filter_map(|i| i["id"].as_u64()).collect())
-        .unwrap_or_default();
-    ids.sort_unstable();
-    ids.iter()
-        .filter_map(|&image_id| {
-            let opts = ObserveOptions {
-                coco: CocoSelection::Image {
-                    image_id,
-                    category: None,
-                    instances: Instances::Largest,
-                },
-                ..ObserveOptions::default()
-            };
-            observe::load(&path, &opts).ok()
-        })
-        .flatten()
-        .collect()
-}
-
 fn main() {
     let data = PathBuf::from(std::env::args().nth(1).unwrap_or("../shared/data".into()));
     if !data.is_dir() {
@@ -249,7 +79,7 @@ fn main() {
         );
         return;
     }
-    let have_potrace = Command::new("potrace").arg("--version").output().is_ok();
+    let have_potrace = have_potrace();
     if !have_potrace {
         println!("potrace is not on PATH: its rows are skipped");
     }
@@ -261,8 +91,8 @@ fn main() {
         ..PipelineOptions::default()
     };
     for (name, observations) in [
-        ("ModelNet40 512²", modelnet(&data)),
-        ("COCO-MINI", coco(&data)),
+        ("ModelNet40 512²", modelnet(&data, 512)),
+        ("COCO-MINI", coco_largest(&data)),
     ] {
         let mut cols: Vec<(String, Column)> = Vec::new();
         let mut add = |label: &str, k: usize, s: Option<Score>| {
@@ -286,7 +116,11 @@ fn main() {
                 add(&format!("error-bounded E = {e}"), 3 + k, ours(obs, &o));
             }
             if have_potrace {
-                add("potrace 1.16 CLI, defaults", 6, potrace(obs, &tmp));
+                add(
+                    "potrace 1.16 CLI, defaults",
+                    6,
+                    fidelity::potrace(obs, &tmp, &[]),
+                );
             }
         }
         println!("\n{name}: {} observations", observations.len());

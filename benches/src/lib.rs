@@ -5,7 +5,9 @@
 //! kinds of input: a filled blob, thin strokes and the complement of the strokes (and the
 //! pipeline benchmark's wavy blob and grid of strokes); [`curves`]
 //! holds the closed test curve of the contour benchmarks; [`data`] lists the shared real data
-//! the probes in `examples/` read.
+//! the probes in `examples/` read; [`fidelity`] scores the pipeline and the potrace CLI on them.
+
+pub mod fidelity;
 
 pub mod masks {
     //! Deterministic benchmark masks, `Array2<bool>` indexed `[row, col]`.
