@@ -539,6 +539,7 @@ fn simplify_rings(
                 level: if exact { 2 } else { 0 },
                 exact,
                 keep: Vec::new(),
+                scale: 1.0,
             }
         })
         .collect();

@@ -443,6 +443,7 @@ fn simplify_network(
                 level: if opts.keeps_traced(area, len) { 2 } else { 0 },
                 exact: opts.keeps_traced(area, len),
                 keep: Vec::new(),
+                scale: 1.0,
             });
         } else {
             let s = resample_open(&arc.points, opts.resample_spacing)?;
@@ -471,6 +472,7 @@ fn simplify_network(
                 level: if traced[i] { 2 } else { 0 },
                 exact: traced[i],
                 keep: Vec::new(),
+                scale: 1.0,
             });
         }
     }

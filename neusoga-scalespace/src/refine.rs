@@ -70,7 +70,13 @@ pub(crate) struct Curve {
     /// [`GeometryOptions::keep_traced_area`]: crate::GeometryOptions::keep_traced_area
     pub exact: bool,
     pub keep: Vec<bool>,
+    /// The factor on the method's tolerance for this curve (1 at first, halved while its
+    /// control polygon collapses or flips).
+    pub scale: f64,
 }
+
+/// The smallest factor [`Curve::scale`] goes down to before segments are split instead.
+const MIN_TOLERANCE_SCALE: f64 = 1.0 / 16.0;
 
 impl Curve {
     pub(crate) fn base(&self) -> &[Point2<f64>] {
@@ -86,9 +92,9 @@ impl Curve {
         let a = crate::signed_area(pts);
         a * self.sign as f64 > 0.0 && a.abs() >= self.min_area
     }
-    /// The simplification of the current base.
+    /// The simplification of the current base, at `scale` times the method's tolerance.
     fn simplify(&mut self, method: Simplify) {
-        let (b, tol) = (self.base(), method.tolerance);
+        let (b, tol) = (self.base(), method.tolerance * self.scale);
         self.keep = match (self.exact, self.closed, method.method) {
             (true, _, _) => collinear_free(b, self.closed),
             (false, true, Simplification::DouglasPeucker) => simplify_closed_mask(b, tol),
@@ -224,8 +230,8 @@ impl Curve {
 /// never come close to each other are never compared.
 /// 1. Every curve whose base has the wrong orientation or collapsed falls back a level (O(n)).
 /// 2. `method` on every base.
-/// 3. Repeat until no conflict is left: collapsed or flipped control polygons split every
-///    segment; otherwise the conflicting control segments are found; curves involved for the
+/// 3. Repeat until no conflict is left: collapsed or flipped control polygons are simplified
+///    again at half the tolerance (down to 1/16 of it, then every segment is split); otherwise the conflicting control segments are found; curves involved for the
 ///    first time have their bases checked against the bases of every curve checked so far, and
 ///    a base that conflicts falls back a level (and is simplified again); the remaining
 ///    conflicting segments keep the farthest point of their span.
@@ -261,10 +267,21 @@ pub(crate) fn settle(curves: &mut [Curve], method: Simplify, prevent_crossings: 
         let controls: Vec<Vec<Point2<f64>>> = curves.iter().map(|c| c.control()).collect();
         let mut progress = false;
         let mut any = false;
-        // collapsed or flipped rings: split every segment
+        // collapsed or flipped rings: simplified again at half the tolerance (the polygon
+        // follows its base more closely, as a smaller error bound would give), and once the
+        // tolerance is down to `MIN_TOLERANCE_SCALE` of the method's, every segment split
         for (i, c) in curves.iter_mut().enumerate() {
             if !c.area_ok(&controls[i]) && c.area_ok(c.base()) {
                 any = true;
+                if c.scale > MIN_TOLERANCE_SCALE {
+                    c.scale *= 0.5;
+                    let before = std::mem::take(&mut c.keep);
+                    c.simplify(method);
+                    if c.keep != before {
+                        progress = true;
+                        continue;
+                    }
+                }
                 let m = controls[i].len();
                 for s in (0..m).rev() {
                     progress |= c.split(s);
