@@ -189,10 +189,11 @@ fn every_modelnet_file_in_four_views() {
 }
 
 /// airplane_0001.off seen along x at 512²: the fitted control polygons split a one-pixel
-/// bridge at every kernel radius down to the floor; the pipeline then keeps every ring's traced
-/// contour, the topology is kept, and the report says why.
+/// bridge at every kernel radius down to the floor, and so do Douglas–Peucker's; the
+/// polygons of a finer bound keep it with fewer points than the traced contours (389 at
+/// E = 1/√2 against 1 064 when measured), the topology is kept, and the report says why.
 #[test]
-fn traced_fallback_keeps_the_topology() {
+fn polygon_fallbacks_keep_the_topology() {
     let Some(dir) = data_dir() else {
         eprintln!("skipping: shared data folder not found (set NEUSOGA_DATA)");
         return;
@@ -208,10 +209,30 @@ fn traced_fallback_keeps_the_topology() {
         .unwrap();
     let m = a.metrics.as_ref().unwrap();
     assert_eq!(m.betti_model, m.betti_observation);
-    assert!(a.kernel.reason.traced.is_some(), "{}", a.kernel.reason);
-    assert_eq!(a.parameters.geometry.keep_traced_area, f64::MAX);
-    // the traced polygons reproduce the mask at the pixel centres
-    assert!(m.iou > 0.999, "iou {}", m.iou);
+    use neusoga_pipeline::pipeline::PolygonFallback;
+    let finer = match a.kernel.reason.polygons {
+        Some(PolygonFallback::FinerBound(e)) => e,
+        other => panic!("{other:?}: {}", a.kernel.reason),
+    };
+    assert!(finer < 1.0, "{finer}");
+    assert!(a.kernel.reason.traced.is_none());
+    assert_eq!(a.parameters.geometry.dp_tolerance, finer / 2.0);
+    assert!(m.iou > 0.995, "iou {}", m.iou);
+    // the traced contours (the last fallback) keep a vertex per boundary pixel run
+    let traced = neusoga_scalespace::abstract_mask(
+        obs[0].mask.view(),
+        &neusoga_scalespace::GeometryOptions {
+            keep_traced_area: f64::MAX,
+            ..a.parameters.geometry
+        },
+    )
+    .unwrap();
+    assert!(
+        m.control_points < traced.control_vertices(),
+        "{} points, traced {}",
+        m.control_points,
+        traced.control_vertices()
+    );
 }
 
 #[test]
@@ -411,4 +432,57 @@ fn one_pixel_holes_kept_by_the_model_have_their_curves() {
         );
         assert!(h < 1.5, "R {radius}: Hausdorff {h}");
     }
+}
+
+/// The report's filled holes agree with the model's own raster: a hole is reported filled
+/// exactly when no hole of `{G ≥ 1/2}` overlaps it, so with the Betti numbers kept none is,
+/// and every filled one is missing from the model's b1. Discs with holes of radius 1–6 px
+/// (some shrink to a few pixels at the larger bounds), and the paper preset.
+#[test]
+fn filled_holes_agree_with_the_model_raster() {
+    use neusoga_pipeline::pipeline::LostFeature;
+    use neusoga_pipeline::Preset;
+    let mask = ndarray::Array2::from_shape_fn((120, 200), |(r, c)| {
+        let (y, x) = (r as f64 - 59.5, c as f64 - 99.5);
+        let inside = (x / 90.0).powi(2) + (y / 50.0).powi(2) < 1.0;
+        let hole = (0..6).any(|k| {
+            let (hx, hy) = (-70.0 + 28.0 * k as f64, 0.0);
+            let rad = 1.0 + k as f64;
+            (x - hx).powi(2) + (y - hy).powi(2) < rad * rad
+        });
+        inside && !hole
+    });
+    let obs = Observation::from_mask(mask, "holes");
+    let mut options: Vec<PipelineOptions> = [1.0, 2.0, 4.0, 8.0]
+        .into_iter()
+        .map(|e| PipelineOptions::default().with_max_error(e))
+        .collect();
+    options.push(PipelineOptions::default().with_preset(Preset::Paper));
+    options.push(PipelineOptions {
+        betti_check: false,
+        ..PipelineOptions::default().with_max_error(8.0)
+    });
+    let mut some_filled = false;
+    for o in options {
+        let a = Pipeline::new(o.clone()).run(&obs).unwrap();
+        let m = a.metrics.unwrap();
+        let filled = m
+            .lost
+            .iter()
+            .filter(|l| matches!(l, LostFeature::FilledHole { .. }))
+            .count();
+        some_filled |= filled > 0;
+        let (b_obs, b_model) = (m.betti_observation, m.betti_model);
+        if b_obs == b_model {
+            assert_eq!(filled, 0, "{o:?}: {:?}", m.lost);
+        }
+        assert!(
+            b_model.b1 + filled >= b_obs.b1 && filled <= b_obs.b1,
+            "{o:?}: b1 {} -> {}, {filled} filled",
+            b_obs.b1,
+            b_model.b1
+        );
+    }
+    // without the check at E = 8 the small holes fill, and are reported
+    assert!(some_filled);
 }

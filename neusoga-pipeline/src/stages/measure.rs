@@ -6,7 +6,7 @@ use std::fmt;
 use ndarray::Array2;
 use neusoga_areaspline::{Grid, LevelSetOptions, Model, Rings};
 use neusoga_scalespace::DropReason;
-use neusoga_topo::{betti_numbers, Betti, Connectivity, Topology};
+use neusoga_topo::{betti_numbers, label, Betti, Connectivity, Topology};
 use serde::Serialize;
 
 use super::PartsGeometry;
@@ -76,7 +76,7 @@ pub enum LostFeature {
         /// Why stage G dropped it.
         reason: DropReason,
     },
-    /// A hole whose void centre is inside `{G ≥ 1/2}`.
+    /// A hole of the observation that no hole of `{G ≥ 1/2}` overlaps.
     FilledHole {
         /// The hole's index in the topology.
         hole: usize,
@@ -207,7 +207,7 @@ impl Measured<'_> {
     pub(crate) fn metrics(&self, boundary: &Rings) -> Metrics {
         let mask = &self.obs.mask;
         let conn: Connectivity = self.topology.connectivity;
-        let betti_model = betti_numbers(self.model_mask.view(), conn);
+        let (betti_model, filled) = self.model_holes(conn);
         let dist = metrics::curve_distance(mask.view(), boundary);
         let control_points: usize = self.part_rings.iter().flatten().map(Vec::len).sum();
         let rings: usize = self.part_rings.iter().map(Vec::len).sum();
@@ -228,13 +228,34 @@ impl Measured<'_> {
             boundary_pixels,
             input_points: self.obs.input_points,
             compression: metrics::compression(input, control_points),
-            lost: self.lost(betti_model),
+            lost: self.lost(betti_model, &filled),
         }
     }
 
-    /// The rings stage G dropped, the holes filled, the components lost, and a boundary
-    /// pixel beyond the boundary check's reach.
-    pub(crate) fn lost(&self, betti_model: Betti) -> Vec<LostFeature> {
+    /// The model's Betti numbers and the observation's holes (indices) that no hole of the
+    /// model overlaps: those are filled, whatever became of their void's centre (a hole that
+    /// shrank to a pixel beside it is kept).
+    fn model_holes(&self, conn: Connectivity) -> (Betti, Vec<usize>) {
+        if self.topology.betti.b1 == 0 {
+            return (betti_numbers(self.model_mask.view(), conn), Vec::new());
+        }
+        let model = label(self.model_mask.view(), conn);
+        let observed = label(self.obs.mask.view(), conn);
+        let mut kept = vec![false; observed.holes.len()];
+        ndarray::Zip::from(&observed.hole_labels)
+            .and(&model.hole_labels)
+            .for_each(|&o, &m| {
+                if o != 0 && m != 0 {
+                    kept[o as usize - 1] = true;
+                }
+            });
+        let filled = (0..kept.len()).filter(|&h| !kept[h]).collect();
+        (model.betti(), filled)
+    }
+
+    /// The rings stage G dropped, the holes `filled` ([`Measured::model_holes`]), the
+    /// components lost, and a boundary pixel beyond the boundary check's reach.
+    pub(crate) fn lost(&self, betti_model: Betti, filled: &[usize]) -> Vec<LostFeature> {
         let mut lost = Vec::new();
         if let PartsGeometry::Separate(gs) = self.geometry {
             for g in gs {
@@ -248,8 +269,7 @@ impl Measured<'_> {
             }
         }
         for v in &self.topology.voids {
-            let [r, c] = v.pixel;
-            if self.model_mask.get((r, c)).copied().unwrap_or(false) {
+            if filled.binary_search(&v.hole).is_ok() {
                 lost.push(LostFeature::FilledHole {
                     hole: v.hole,
                     center: v.center,
