@@ -26,7 +26,9 @@
 //!   at least `MIN_AREA_RATIO` of its traced ring's area (small rings that smoothing shrinks
 //!   fall back to less smoothed curves).
 //! * [`Preset::Paper`]: the paper's σ_c = 6, σ_f = 1.5, σ_w = 3 scaled by size / 512, τ = 2,
-//!   Douglas–Peucker at ε_DP = 0.8 px; the kernel radius by the same rule with E = 1 px.
+//!   Douglas–Peucker at ε_DP = 0.8 px; the kernel radius by the same rule with E = 1 px. Rings
+//!   are kept down to a single pixel as in the error-bounded mode (the paper drops those under
+//!   6 px perimeter), so the Betti check and the traced fallback keep them.
 //!
 //! After synthesis the Betti numbers of `{G ≥ 1/2}` (computed with
 //! [`neusoga_areaspline::AreaSpline::sample_mask`], which evaluates G only near the control
@@ -42,8 +44,10 @@
 //! stage G's fit may exceed by a fraction of a pixel on thin strokes, where smaller radii would
 //! not help). If even the floor loses features with the fewest-vertex polygons, the search is
 //! repeated with Douglas–Peucker's polygons at the same tolerance (stage G's last step redone,
-//! [`neusoga_scalespace::refit`]); the report's kernel reason says so. If that fails too,
-//! stage G is rerun with every ring keeping its
+//! [`neusoga_scalespace::refit`]), then with stage G's polygons of the finer bounds E/√2, E/2,
+//! … down to 0.25 px (each over the radii that bound would search, with the check of E); the
+//! report's kernel reason says which ([`PolygonFallback`]). If those fail too, stage G is
+//! rerun with every ring keeping its
 //! traced contour (exactly collinear points removed: the same polygon, whose pixel centres stay
 //! inside at R ≤ 1/2 px) and the search repeated; otherwise (or if that fails too) the floor is
 //! kept and the losses are reported. The report says which radii were tried, which was chosen
@@ -132,8 +136,8 @@ pub use options::{
 
 pub use crate::stages::{
     analyze_model, boundary_curve, build_model, compose_raster, KernelChoice, KernelReason,
-    LostFeature, Metrics, PartsGeometry, RadiusOrigin, SearchSummary, TracedFallback,
-    CURVE_SAMPLES, CURVE_TOLERANCE,
+    LostFeature, Metrics, PartsGeometry, PolygonFallback, RadiusOrigin, SearchSummary,
+    TracedFallback, CURVE_SAMPLES, CURVE_TOLERANCE,
 };
 
 use crate::observe::Observation;
@@ -293,7 +297,7 @@ impl Pipeline {
             geometry,
             tried,
             traced,
-            douglas_peucker,
+            polygons,
             refit_ms,
         } = chosen(symbol::symbol(&inputs, geometry, first)?, &mut params)?;
         // the fallback's stage G counts as geometry, its syntheses as symbol
@@ -301,7 +305,7 @@ impl Pipeline {
         timings.symbol = ms(t) - refit_ms + first_ms;
 
         let field = field_raster(options, &model, &grid, &mut timings)?;
-        let kernel_choice = plan.choice(options, &kernel, tried, (traced, douglas_peucker));
+        let kernel_choice = plan.choice(options, &kernel, tried, (traced, polygons));
         let measured = Measured {
             obs,
             topology: &topology,
@@ -376,7 +380,7 @@ struct Chosen {
     geometry: Geometry,
     tried: Vec<f64>,
     traced: Option<TracedFallback>,
-    douglas_peucker: bool,
+    polygons: Option<PolygonFallback>,
     refit_ms: f64,
 }
 
@@ -389,7 +393,7 @@ fn chosen(symbol: Symbol, params: &mut Parameters) -> Result<Chosen, PipelineErr
         traced_options,
         tried,
         traced,
-        douglas_peucker,
+        polygons,
         refit_ms,
     } = symbol;
     if let Some(g) = traced_options {
@@ -413,7 +417,7 @@ fn chosen(symbol: Symbol, params: &mut Parameters) -> Result<Chosen, PipelineErr
         geometry,
         tried,
         traced,
-        douglas_peucker,
+        polygons,
         refit_ms,
     })
 }
@@ -424,7 +428,7 @@ fn empty_model(obs: &Observation, measured: &Measured<'_>) -> PipelineError {
     PipelineError::EmptyModel {
         pixels: obs.mask.iter().filter(|&&b| b).count(),
         lost: measured
-            .lost(neusoga_topo::Betti { b0: 0, b1: 0 })
+            .lost(neusoga_topo::Betti { b0: 0, b1: 0 }, &[])
             .into_iter()
             .filter(|l| !matches!(l, LostFeature::Components { .. }))
             .collect(),

@@ -167,28 +167,23 @@ fn an_empty_model_is_an_error_and_a_changed_topology_a_warning() {
     write_png(&dot, 3, 3, |x, y| x == 1 && y == 1);
     let out = tmp.path().join("out");
     let (d, o) = (dot.to_str().unwrap(), out.to_str().unwrap());
-    let run = neusoga(&["run", d, "--out", o, "--preset", "paper"]);
+    // a kernel far wider than the dot, without the Betti check: {G ≥ 1/2} is empty
+    let wide = ["--no-betti-check", "--radius", "4"];
+    let run = neusoga(&[&["run", d, "--out", o][..], &wide].concat());
     assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
     let err = stderr(&run);
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(err.contains("the model is empty"), "{err}");
-    assert!(err.contains("perimeter 2.83 px"), "{err}");
     assert!(!out.exists());
-    // the default preset keeps the dot
+    // the default preset keeps the dot, and so does the paper preset (rings down to a pixel)
     assert!(warnings_of(&["run", d, "--out", o]).is_empty());
-    // the paper preset drops a one-pixel hole: the model is not empty, the topology changed
+    assert!(warnings_of(&["run", d, "--out", o, "--preset", "paper"]).is_empty());
+    // the wide kernel fills a one-pixel hole: the model is not empty, the topology changed
     let ring = tmp.path().join("ring.png");
     write_png(&ring, 30, 30, |x, y| {
         (5..25).contains(&x) && (5..25).contains(&y) && !(x == 15 && y == 15)
     });
-    let lines = warnings_of(&[
-        "run",
-        ring.to_str().unwrap(),
-        "--out",
-        o,
-        "--preset",
-        "paper",
-    ]);
+    let lines = warnings_of(&[&["run", ring.to_str().unwrap(), "--out", o][..], &wide].concat());
     assert_eq!(lines.len(), 1, "{lines:?}");
     assert!(lines[0].contains("Betti numbers (b0 1, b1 0)"), "{lines:?}");
     let r = report(&out);

@@ -136,6 +136,14 @@ fn the_search_agrees_with_the_plain_ladder_in_fewer_syntheses() {
                 assert_eq!(k.radius, radii[i], "{name}");
                 assert!(k.tried.len() <= old_count, "{name}: {:?}", k.tried);
             }
+            None if k.reason.polygons.is_some() => {
+                // other polygons replaced the fitted ones (Douglas–Peucker's, or those of a
+                // finer bound): their answer passes
+                fallbacks += 1;
+                assert!(!traced, "{name}: {}", k.reason);
+                let rings: Rings = a.part_rings.clone();
+                assert!(passes(mask, &rings, k.radius, &opts), "{name}");
+            }
             None => {
                 // the fallback, as before: its answer passes, and no larger radius of its ladder
                 fallbacks += 1;

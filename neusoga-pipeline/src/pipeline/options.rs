@@ -319,6 +319,9 @@ impl Parameters {
                 g.fusion.sigma_coarse *= s;
                 g.fusion.sigma_fine *= s;
                 g.fusion.sigma_weight *= s;
+                // the paper drops rings below 6 px perimeter; here the Betti check keeps them,
+                // with the error-bounded mode's small-ring rules
+                keep_small_rings(&mut g);
                 (1.0, s)
             }
             Preset::ErrorBounded => {
@@ -330,15 +333,7 @@ impl Parameters {
                 g.fusion.tau = TAU_FACTOR * o.max_error;
                 g.dp_tolerance = DP_FACTOR * o.max_error;
                 g.simplification = Simplification::FewestVertices;
-                // Keep every ring down to a single pixel (perimeter 2.83, area 0.5): the Betti
-                // check then lowers R until such small holes and specks survive.
-                g.min_ring_length = MIN_RING_LENGTH;
-                g.min_ring_area = MIN_RING_AREA;
-                // ... and keep one-pixel holes, specks and slits as traced, so that their pixel
-                // centres stay inside their rings (smoothing and DP would pinch them)
-                g.keep_traced_area = KEEP_TRACED_AREA;
-                g.keep_traced_width = KEEP_TRACED_WIDTH;
-                g.min_area_ratio = MIN_AREA_RATIO;
+                keep_small_rings(&mut g);
                 (o.max_error, s)
             }
         };
@@ -353,6 +348,18 @@ impl Parameters {
             geometry: g,
         }
     }
+}
+
+/// Keeps every ring down to a single pixel (perimeter 2.83, area 0.5), so that the Betti check
+/// lowers R until such small holes and specks survive, and keeps one-pixel holes, specks and
+/// slits as traced, so that their pixel centres stay inside their rings (smoothing and
+/// simplification would pinch them); control polygons keep `MIN_AREA_RATIO` of their area.
+fn keep_small_rings(g: &mut GeometryOptions) {
+    g.min_ring_length = MIN_RING_LENGTH;
+    g.min_ring_area = MIN_RING_AREA;
+    g.keep_traced_area = KEEP_TRACED_AREA;
+    g.keep_traced_width = KEEP_TRACED_WIDTH;
+    g.min_area_ratio = MIN_AREA_RATIO;
 }
 
 /// σ scaling factor for an observation of `rows × cols` px: `max(rows, cols) / 512`, at least 1

@@ -29,7 +29,9 @@ pub use geometry::PartsGeometry;
 pub use measure::{
     boundary_curve, compose_raster, LostFeature, Metrics, CURVE_SAMPLES, CURVE_TOLERANCE,
 };
-pub use radius::{KernelChoice, KernelReason, RadiusOrigin, SearchSummary, TracedFallback};
+pub use radius::{
+    KernelChoice, KernelReason, PolygonFallback, RadiusOrigin, SearchSummary, TracedFallback,
+};
 pub use synthesis::build_model;
 
 /// Milliseconds since `t`.

@@ -144,9 +144,34 @@ pub struct KernelReason {
     pub search: Option<SearchSummary>,
     /// The traced fallback, when it was taken.
     pub traced: Option<TracedFallback>,
-    /// Whether the fewest-vertex control polygons failed the check at every radius and
-    /// Douglas–Peucker's, at the same tolerance, were taken.
-    pub douglas_peucker: bool,
+    /// Which control polygons replaced the fitted ones, when those failed the check at every
+    /// radius.
+    pub polygons: Option<PolygonFallback>,
+}
+
+/// Control polygons that replaced the fitted ones when those failed the Betti and boundary
+/// check at every radius (tried in this order, before the traced contours).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum PolygonFallback {
+    /// Douglas–Peucker's polygons at the same tolerance (the fitted ones had the fewest
+    /// vertices).
+    DouglasPeucker,
+    /// The fitted polygons of stage G at a finer error bound (px), checked as those of E.
+    FinerBound(f64),
+}
+
+impl fmt::Display for PolygonFallback {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            PolygonFallback::DouglasPeucker => f.write_str(
+                "; the fewest-vertex control polygons fail the check at every radius, so Douglas–Peucker's polygons at the same tolerance are used",
+            ),
+            PolygonFallback::FinerBound(e) => write!(
+                f,
+                "; the fitted control polygons fail the check at every radius, so stage G's polygons of the finer bound E = {e} px are used"
+            ),
+        }
+    }
 }
 
 impl fmt::Display for KernelReason {
@@ -155,8 +180,8 @@ impl fmt::Display for KernelReason {
         if let Some(s) = &self.search {
             write!(f, "; {s}")?;
         }
-        if self.douglas_peucker {
-            f.write_str("; the fewest-vertex control polygons fail the check at every radius, so Douglas–Peucker's polygons at the same tolerance are used")?;
+        if let Some(p) = &self.polygons {
+            write!(f, "{p}")?;
         }
         if let Some(t) = &self.traced {
             f.write_str(if t.polygons_failed {
@@ -438,13 +463,13 @@ impl RadiusPlan {
     }
 
     /// The kernel chosen, with the radii `tried` and why (`traced`: the traced fallback, when
-    /// it was taken; `douglas_peucker`: whether Douglas–Peucker's polygons were).
+    /// it was taken; `polygons`: the polygons that replaced the fitted ones, if any).
     pub(crate) fn choice(
         &self,
         options: &PipelineOptions,
         kernel: &Kernel,
         tried: Vec<f64>,
-        (traced, douglas_peucker): (Option<TracedFallback>, bool),
+        (traced, polygons): (Option<TracedFallback>, Option<PolygonFallback>),
     ) -> KernelChoice {
         KernelChoice {
             degree: kernel.degree(),
@@ -458,7 +483,7 @@ impl RadiusPlan {
                 origin: self.origin,
                 search: self.summary(options, tried.len(), kernel.radius()),
                 traced,
-                douglas_peucker,
+                polygons,
             },
             tried,
         }

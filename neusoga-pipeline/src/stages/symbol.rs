@@ -1,8 +1,9 @@
 //! Stage S as a whole: the Betti check's radius search over the fitted control polygons and,
 //! in the error-bounded mode when no radius keeps the topology with them, over Douglas–Peucker's
-//! polygons at the same tolerance (when the fitted ones have the fewest vertices), then over the
-//! traced contours (every ring kept as traced: the same polygon, whose pixel centres stay inside
-//! at R ≤ 1/2 px).
+//! polygons at the same tolerance (when the fitted ones have the fewest vertices), over the
+//! polygons of the finer bounds E/√2, E/2, … ([`MIN_FALLBACK_ERROR`]), then over the traced
+//! contours (every ring kept as traced: the same polygon, whose pixel centres stay inside at
+//! R ≤ 1/2 px).
 
 use std::time::Instant;
 
@@ -11,12 +12,13 @@ use neusoga_percept::Segmentation;
 use neusoga_scalespace::{GeometryOptions, Simplification};
 use neusoga_topo::Topology;
 
-use super::geometry::{refit_traced, Geometry};
+use super::geometry::{abstract_parts, refit_traced, Geometry};
 use super::ms;
-use super::radius::{ladder, RadiusPlan, RadiusSearch, TracedFallback};
+use super::radius::{ladder, PolygonFallback, RadiusPlan, RadiusSearch, TracedFallback};
 use super::synthesis::{Synthesis, Synthesiser, TracedRegion};
 use crate::check::Check;
 use crate::observe::Observation;
+use crate::pipeline::{Parameters, CORNER_FACTOR};
 use crate::{PipelineError, PipelineOptions, Preset};
 
 /// What stage S works on besides the geometry.
@@ -53,8 +55,8 @@ pub(crate) struct Symbol {
     pub(crate) tried: Vec<f64>,
     /// Why the traced contours were taken, when they were.
     pub(crate) traced: Option<TracedFallback>,
-    /// Whether Douglas–Peucker's control polygons replaced the fewest-vertex ones.
-    pub(crate) douglas_peucker: bool,
+    /// The control polygons that replaced the fitted ones, if any.
+    pub(crate) polygons: Option<PolygonFallback>,
     /// The time of the traced geometry, ms (it counts as stage G).
     pub(crate) refit_ms: f64,
 }
@@ -68,7 +70,7 @@ pub(crate) fn symbol(
     first: Option<Synthesis>,
 ) -> Result<Symbol, PipelineError> {
     let (o, obs, plan) = (inputs.options, inputs.obs, inputs.plan);
-    let can_fall_back = o.betti_check && o.preset == Preset::ErrorBounded && o.geometry.is_none();
+    let can_fall_back = o.betti_check && o.geometry.is_none();
     let observed = (inputs.topology.betti, inputs.topology.connectivity);
     let mut tried = Vec::new();
     let check = Check::new(o, obs, observed, &geometry.parts);
@@ -90,25 +92,21 @@ pub(crate) fn symbol(
             traced_options: None,
             tried,
             traced: None,
-            douglas_peucker: false,
+            polygons: None,
             refit_ms: 0.0,
         });
     }
-    let mut refit_ms = 0.0;
-    if inputs.geometry_options.simplification == Simplification::FewestVertices {
-        let (by_dp, ms) = douglas_peucker(inputs, &geometry, &fitted, &mut tried)?;
-        refit_ms += ms;
-        if let Some((synthesis, dp_geometry, dp_options)) = by_dp {
-            return Ok(Symbol {
-                synthesis,
-                geometry: dp_geometry,
-                traced_options: Some(dp_options),
-                tried,
-                traced: None,
-                douglas_peucker: true,
-                refit_ms,
-            });
-        }
+    let (replaced, mut refit_ms) = polygon_fallbacks(inputs, &geometry, &fitted, &mut tried)?;
+    if let Some((synthesis, geometry, options, fallback)) = replaced {
+        return Ok(Symbol {
+            synthesis,
+            geometry,
+            traced_options: Some(options),
+            tried,
+            traced: None,
+            polygons: Some(fallback),
+            refit_ms,
+        });
     }
 
     let t = Instant::now();
@@ -166,7 +164,7 @@ pub(crate) fn symbol(
                 polygons_failed: gave_up,
                 start,
             }),
-            douglas_peucker: false,
+            polygons: None,
             refit_ms,
         });
     }
@@ -184,46 +182,96 @@ pub(crate) fn symbol(
         traced_options: None,
         tried,
         traced: None,
-        douglas_peucker: false,
+        polygons: None,
         refit_ms,
     })
 }
 
-/// A synthesis, its geometry and stage G's options.
-type Refitted = (Synthesis, Geometry, GeometryOptions);
+/// The smallest error bound whose polygons [`polygon_fallbacks`] tries, px.
+pub(crate) const MIN_FALLBACK_ERROR: f64 = 0.25;
 
-/// The radius search again with Douglas–Peucker's control polygons at the same tolerance (the
-/// fewest-vertex ones failed at every radius): the passing synthesis, if any, and the time of
-/// the refit, ms (it counts as stage G).
-fn douglas_peucker(
+/// A passing synthesis, its geometry, stage G's options and which fallback gave it.
+type Replaced = (Synthesis, Geometry, GeometryOptions, PolygonFallback);
+
+/// When the fitted polygons fail at every radius, before the traced contours: Douglas–Peucker's
+/// polygons at the same tolerance (when the fitted ones have the fewest vertices), searched over
+/// the same radii, then stage G's polygons of the bounds E/√2, E/2, E/(2√2), E/4, … down to
+/// [`MIN_FALLBACK_ERROR`], each searched over the radii that bound would search; all with the
+/// check of E, which is looser than the finer bound's own: when the pipeline at one of those
+/// bounds passes with its fitted polygons, the pipeline at E finds polygons here too, with no
+/// more points than the first such bound's. Returns the first that passes, if any, and the time
+/// of their stage G, ms.
+fn polygon_fallbacks(
     inputs: &SymbolInputs<'_>,
     geometry: &Geometry,
     fitted: &Synthesiser<'_>,
     tried: &mut Vec<f64>,
-) -> Result<(Option<Refitted>, f64), PipelineError> {
+) -> Result<(Option<Replaced>, f64), PipelineError> {
     let (o, obs) = (inputs.options, inputs.obs);
-    let t = Instant::now();
-    let dp_options = GeometryOptions {
-        simplification: Simplification::DouglasPeucker,
-        ..*inputs.geometry_options
-    };
-    let dp = refit_traced(
-        geometry,
-        inputs.segmentation,
-        (inputs.geometry_options, &dp_options),
-        o.overlap,
-        obs.mask.dim(),
-    )?;
-    let refit_ms = ms(t);
+    let (rows, cols) = obs.mask.dim();
+    let mut refit_ms = 0.0;
+    let base = *inputs.geometry_options;
+    if base.simplification == Simplification::FewestVertices {
+        let t = Instant::now();
+        let dp_options = GeometryOptions {
+            simplification: Simplification::DouglasPeucker,
+            ..base
+        };
+        let dp = refit_traced(
+            geometry,
+            inputs.segmentation,
+            (&base, &dp_options),
+            o.overlap,
+            (rows, cols),
+        )?;
+        refit_ms += ms(t);
+        if let Some(s) = search_with(inputs, inputs.plan, &dp, fitted, tried)? {
+            let fallback = PolygonFallback::DouglasPeucker;
+            return Ok((Some((s, dp, dp_options, fallback)), refit_ms));
+        }
+    }
+    // the paper preset has no error bound to refine; E/√2, E/2 (exactly), E/(2√2), E/4, …
+    let finer = (1..)
+        .map(|k: i32| {
+            let halves = o.max_error / 2f64.powi(k / 2);
+            if k % 2 == 1 {
+                halves / std::f64::consts::SQRT_2
+            } else {
+                halves
+            }
+        })
+        .take_while(|&e| o.preset == Preset::ErrorBounded && e >= MIN_FALLBACK_ERROR);
+    for e in finer {
+        let t = Instant::now();
+        let finer_options = o.clone().with_max_error(e);
+        let options = Parameters::new(&finer_options, rows, cols).geometry;
+        let finer = abstract_parts(inputs.segmentation, &options, o.overlap, (rows, cols))?;
+        refit_ms += ms(t);
+        let budget = (finer_options.radius_from_error(e), CORNER_FACTOR * e);
+        let plan = RadiusPlan::new(&finer_options, budget, inputs.topology);
+        if let Some(s) = search_with(inputs, &plan, &finer, fitted, tried)? {
+            let fallback = PolygonFallback::FinerBound(e);
+            return Ok((Some((s, finer, options, fallback)), refit_ms));
+        }
+    }
+    Ok((None, refit_ms))
+}
+
+/// The radius search of stage S over the polygons of `geometry` and the radii of `plan`, with
+/// the check of E: the passing synthesis, if any.
+fn search_with(
+    inputs: &SymbolInputs<'_>,
+    plan: &RadiusPlan,
+    geometry: &Geometry,
+    fitted: &Synthesiser<'_>,
+    tried: &mut Vec<f64>,
+) -> Result<Option<Synthesis>, PipelineError> {
     let observed = (inputs.topology.betti, inputs.topology.connectivity);
-    let check = Check::new(o, obs, observed, &dp.parts);
+    let check = Check::new(inputs.options, inputs.obs, observed, &geometry.parts);
     let synthesiser = Synthesiser {
-        part_rings: &dp.rings,
+        part_rings: &geometry.rings,
         ..*fitted
     };
-    let (found, _) = inputs
-        .plan
-        .search(true)
-        .run(&synthesiser, &check, tried, None)?;
-    Ok((found.passes.then_some((found, dp, dp_options)), refit_ms))
+    let (found, _) = plan.search(true).run(&synthesiser, &check, tried, None)?;
+    Ok(found.passes.then_some(found))
 }
