@@ -9,9 +9,9 @@
 //! and the masks whose point count grows from one E to the next larger one (the sweep must be
 //! monotone: none).
 //!
-//! Run: `cargo run --release -p neusoga-benches --example front [-- DATA_DIR [CSV]]`; with CSV
-//! it writes one row per method and dataset there, which `benches/plot_front.py` draws
-//! (`docs/front.png`). Needs the `potrace` binary on `PATH` for the potrace rows; skips with a
+//! Run: `cargo run --release -p neusoga-benches --example front [-- DATA_DIR [CSV|- [E,E,…]]]`;
+//! with CSV it writes one row per method and dataset there, which `benches/plot_front.py` draws
+//! (`docs/front.png`); the last argument replaces the sweep (`-`: no CSV). Needs the `potrace` binary on `PATH` for the potrace rows; skips with a
 //! message when the data folder is absent. Not part of the tests: results go to
 //! `docs/performance.md`.
 
@@ -19,9 +19,9 @@ use neusoga_benches::fidelity::{self, coco_largest, have_potrace, modelnet, ours
 use neusoga_benches::median;
 use neusoga_pipeline::{PipelineOptions, Preset};
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-/// The error bounds swept, px.
+/// The error bounds swept by default, px.
 const SWEEP: [f64; 9] = [0.35, 0.5, 0.7, 1.0, 1.4, 2.0, 2.8, 4.0, 5.6];
 
 /// One method's scores over a dataset (`None`: the run failed).
@@ -46,19 +46,37 @@ impl Row {
     }
 }
 
-/// Masks whose point count at `next` exceeds that at `prev`.
-fn growth(prev: &Row, next: &Row) -> usize {
+/// The masks (indices) whose point count at `next` exceeds that at `prev`, with both counts.
+fn growth(prev: &Row, next: &Row) -> Vec<(usize, usize, usize)> {
     prev.scores
         .iter()
         .zip(&next.scores)
-        .filter(|(a, b)| matches!((a, b), (Some(a), Some(b)) if b.points > a.points))
-        .count()
+        .enumerate()
+        .filter_map(|(k, (a, b))| match (a, b) {
+            (Some(a), Some(b)) if b.points > a.points => Some((k, a.points, b.points)),
+            _ => None,
+        })
+        .collect()
 }
 
 fn main() {
     let mut args = std::env::args().skip(1);
     let data = PathBuf::from(args.next().unwrap_or("../shared/data".into()));
-    let csv_path = args.next().map(PathBuf::from);
+    let csv_path = args
+        .next()
+        .map(PathBuf::from)
+        .filter(|p| p != Path::new("-"));
+    let sweep_e: Vec<f64> = match args.next() {
+        Some(list) => list
+            .split(',')
+            .map(|e| {
+                e.trim()
+                    .parse()
+                    .expect("the sweep: comma-separated numbers")
+            })
+            .collect(),
+        None => SWEEP.to_vec(),
+    };
     if !data.is_dir() {
         println!(
             "skipped: no data folder at {} (pass one as the first argument)",
@@ -77,7 +95,7 @@ fn main() {
         ("ModelNet40 512²", modelnet(&data, 512)),
         ("COCO-MINI largest instances", coco_largest(&data)),
     ] {
-        let sweep: Vec<Row> = SWEEP
+        let sweep: Vec<Row> = sweep_e
             .iter()
             .map(|&e| Row {
                 label: format!("neusoga E = {e}"),
@@ -117,10 +135,17 @@ fn main() {
         println!("\n{name}: {} observations", observations.len());
         println!("| method | points | IoU | Hausdorff px | mean px | Betti kept | failed | grew from the previous E |");
         println!("|---|---|---|---|---|---|---|---|");
+        let mut grown = Vec::new();
         for (k, row) in sweep.iter().chain(&others).enumerate() {
             let (p, iou, h, mean, kept, failed) = row.medians();
             let grew = if k > 0 && k < sweep.len() {
-                growth(&sweep[k - 1], row).to_string()
+                let g = growth(&sweep[k - 1], row);
+                let count = g.len().to_string();
+                grown.extend(
+                    g.into_iter()
+                        .map(|(m, a, b)| (m, sweep_e[k - 1], sweep_e[k], a, b)),
+                );
+                count
             } else {
                 "–".into()
             };
@@ -128,11 +153,18 @@ fn main() {
                 "| {} | {p:.0} | {iou:.4} | {h:.2} | {mean:.3} | {kept:.0} % | {failed} | {grew} |",
                 row.label
             );
-            let e = SWEEP.get(k).map_or(String::new(), |e| e.to_string());
+            let e = sweep_e.get(k).map_or(String::new(), |e| e.to_string());
             let _ = writeln!(
                 csv,
                 "\"{name}\",\"{}\",{e},{p},{iou},{h},{mean},{kept}",
                 row.label
+            );
+        }
+        for (m, e0, e1, a, b) in grown {
+            let o = &observations[m];
+            println!(
+                "grew: {} {} E {e0} → {e1}: {a} → {b} points",
+                o.source, o.view
             );
         }
     }
