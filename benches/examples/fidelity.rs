@@ -18,7 +18,7 @@
 //! `potrace` binary on `PATH` for the potrace rows; skips with a message when the data folder
 //! is absent). Not part of the tests: results go to `docs/performance.md`.
 
-use neusoga_benches::fidelity::{self, coco_largest, have_potrace, modelnet, ours, Score};
+use neusoga_benches::fidelity::{self, coco_largest, modelnet, ours, Probe, Score};
 use neusoga_benches::median;
 use neusoga_pipeline::observe::Observation;
 use neusoga_pipeline::{Pipeline, PipelineOptions, Preset};
@@ -72,19 +72,10 @@ fn paper_with_dp(obs: &Observation, dp: f64) -> Option<Score> {
 
 fn main() {
     let data = PathBuf::from(std::env::args().nth(1).unwrap_or("../shared/data".into()));
-    if !data.is_dir() {
-        println!(
-            "skipped: no data folder at {} (pass one as the first argument)",
-            data.display()
-        );
+    let Some(probe) = Probe::new(&data, "fidelity") else {
         return;
-    }
-    let have_potrace = have_potrace();
-    if !have_potrace {
-        println!("potrace is not on PATH: its rows are skipped");
-    }
-    let tmp = std::env::temp_dir().join(format!("neusoga-fidelity-{}", std::process::id()));
-    std::fs::create_dir_all(&tmp).expect("temporary folder");
+    };
+    let (have_potrace, tmp) = (probe.potrace, &probe.dir);
     let default = PipelineOptions::default();
     let paper = PipelineOptions {
         preset: Preset::Paper,
@@ -119,7 +110,7 @@ fn main() {
                 add(
                     "potrace 1.16 CLI, defaults",
                     6,
-                    fidelity::potrace(obs, &tmp, &[]),
+                    fidelity::potrace(obs, tmp, &[]),
                 );
             }
         }
@@ -130,5 +121,4 @@ fn main() {
             println!("{}", c.row(label));
         }
     }
-    let _ = std::fs::remove_dir_all(&tmp);
 }

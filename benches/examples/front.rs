@@ -15,7 +15,7 @@
 //! message when the data folder is absent. Not part of the tests: results go to
 //! `docs/performance.md`.
 
-use neusoga_benches::fidelity::{self, coco_largest, have_potrace, modelnet, ours, Score};
+use neusoga_benches::fidelity::{self, coco_largest, modelnet, ours, Probe, Score};
 use neusoga_benches::median;
 use neusoga_pipeline::{PipelineOptions, Preset};
 use std::fmt::Write as _;
@@ -77,19 +77,10 @@ fn main() {
             .collect(),
         None => SWEEP.to_vec(),
     };
-    if !data.is_dir() {
-        println!(
-            "skipped: no data folder at {} (pass one as the first argument)",
-            data.display()
-        );
+    let Some(probe) = Probe::new(&data, "front") else {
         return;
-    }
-    let potrace = have_potrace();
-    if !potrace {
-        println!("potrace is not on PATH: its rows are skipped");
-    }
-    let tmp = std::env::temp_dir().join(format!("neusoga-front-{}", std::process::id()));
-    std::fs::create_dir_all(&tmp).expect("temporary folder");
+    };
+    let (potrace, tmp) = (probe.potrace, &probe.dir);
     let mut csv = String::from("dataset,method,e,points,iou,hausdorff,mean,betti_kept_pct\n");
     for (name, observations) in [
         ("ModelNet40 512²", modelnet(&data, 512)),
@@ -127,7 +118,7 @@ fn main() {
                     label: label.into(),
                     scores: observations
                         .iter()
-                        .map(|o| fidelity::potrace(o, &tmp, a))
+                        .map(|o| fidelity::potrace(o, tmp, a))
                         .collect(),
                 });
             }
@@ -172,5 +163,4 @@ fn main() {
         std::fs::write(&path, csv).expect("writing the CSV");
         println!("\nwrote {}", path.display());
     }
-    let _ = std::fs::remove_dir_all(&tmp);
 }

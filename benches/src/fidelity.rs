@@ -10,7 +10,7 @@ use neusoga_pipeline::observe::{
 };
 use neusoga_pipeline::{Pipeline, PipelineOptions};
 use neusoga_topo::{betti_numbers, Connectivity};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// One method's result on one observation.
@@ -41,6 +41,43 @@ pub fn ours(obs: &Observation, options: &PipelineOptions) -> Option<Score> {
         points: m.control_points,
         betti_kept: m.betti_model == m.betti_observation,
     })
+}
+
+/// What a probe needs besides its observations: a scratch folder (removed on drop) and
+/// whether potrace runs.
+#[derive(Debug)]
+pub struct Probe {
+    /// The scratch folder for potrace's input.
+    pub dir: PathBuf,
+    /// Whether the `potrace` binary runs ([`have_potrace`]).
+    pub potrace: bool,
+}
+
+impl Probe {
+    /// The probe `name` on the data folder `data`; `None`, with the reason printed, when the
+    /// folder is absent. Prints when potrace's rows will be skipped.
+    pub fn new(data: &Path, name: &str) -> Option<Probe> {
+        if !data.is_dir() {
+            println!(
+                "skipped: no data folder at {} (pass one as the first argument)",
+                data.display()
+            );
+            return None;
+        }
+        let potrace = have_potrace();
+        if !potrace {
+            println!("potrace is not on PATH: its rows are skipped");
+        }
+        let dir = std::env::temp_dir().join(format!("neusoga-{name}-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).expect("temporary folder");
+        Some(Probe { dir, potrace })
+    }
+}
+
+impl Drop for Probe {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.dir);
+    }
 }
 
 /// Whether the `potrace` binary runs.
